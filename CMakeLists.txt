@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.22)
+project(rovsmc VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Output-feedback adaptive terminal sliding-mode control of a 4-DOF ROV")
+
+option(ROVSMC_BUILD_TESTS "Build the unit and integration tests" ON)
+option(ROVSMC_BUILD_APPS "Build the rovsmc command-line tool" ON)
+option(ROVSMC_NATIVE "Tune for this machine's CPU (-march=native); off for portable packages" ON)
+option(ROVSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+# ---------------------------------------------------------------------------------------------
+# Library
+add_library(rovsmc
+  src/closed_loop.cpp
+  src/control_law.cpp
+  src/csv_log.cpp
+  src/metrics.cpp
+  src/metrics_json.cpp
+  src/observer.cpp
+  src/output_file.cpp
+  src/presets.cpp
+  src/scenario.cpp
+  src/signals.cpp
+  src/simulation.cpp
+  src/thrusters.cpp
+  src/vehicle.cpp
+)
+add_library(rovsmc::rovsmc ALIAS rovsmc)
+target_compile_features(rovsmc PUBLIC cxx_std_20)
+target_include_directories(rovsmc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(rovsmc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+set_target_properties(rovsmc PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME rovsmc)
+
+# Warnings and tuning for this project's own targets only (never global flags).
+add_library(rovsmc_build_options INTERFACE)
+target_compile_options(rovsmc_build_options INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  $<$<BOOL:${ROVSMC_WARNINGS_AS_ERRORS}>:-Werror>)
+target_link_libraries(rovsmc PRIVATE $<BUILD_INTERFACE:rovsmc_build_options>)
+# -march=native changes the alignment Eigen requires of fixed-size types (AVX: 32 bytes), which
+# is part of the ABI of every function taking a Vec4. So it is a PUBLIC option: code that
+# links rovsmc, in this tree or through find_package, is compiled for the same instruction set.
+if(ROVSMC_NATIVE)
+  target_compile_options(rovsmc PUBLIC -march=native)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Command-line tool
+if(ROVSMC_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_executable(rovsmc_cli app/main.cpp app/commands.cpp)
+  set_target_properties(rovsmc_cli PROPERTIES OUTPUT_NAME rovsmc)
+  target_link_libraries(rovsmc_cli PRIVATE rovsmc::rovsmc CLI11::CLI11 rovsmc_build_options)
+  target_compile_definitions(rovsmc_cli PRIVATE ROVSMC_VERSION="${PROJECT_VERSION}")
+  install(TARGETS rovsmc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Install and export: find_package(rovsmc) gives rovsmc::rovsmc.
+install(TARGETS rovsmc EXPORT rovsmcTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/rovsmc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES scenarios/paper.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc/scenarios)
+install(EXPORT rovsmcTargets NAMESPACE rovsmc:: FILE rovsmcTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rovsmc)
+configure_package_config_file(cmake/rovsmcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rovsmc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rovsmc)
+
+# ---------------------------------------------------------------------------------------------
+if(ROVSMC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,32 @@
+// The rovsmc command-line tool's subcommands. Each returns the process exit status:
+// 0 success, 1 output error (cannot write), 2 bad input, 3 numerical failure of a run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rovsmc::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitOutputError = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNumericalFailure = 3;
+
+/// Where the scenario comes from: a file (empty = the embedded paper scenario) and overrides.
+struct ScenarioSource {
+  std::string file;
+  std::vector<std::string> overrides;
+};
+
+struct RunOptions {
+  ScenarioSource scenario;
+  std::vector<std::string> controllers;  ///< empty: every controller of the scenario
+  std::string out_dir = "results";
+  bool quiet = false;
+};
+
+int run_command(const RunOptions& options);
+int scenario_command(const ScenarioSource& source);
+int check_command(const ScenarioSource& source);
+
+}  // namespace rovsmc::cli

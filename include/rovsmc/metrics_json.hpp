@@ -1,0 +1,22 @@
+// metrics.json: the metrics of every run of one invocation, keyed by controller name.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rovsmc/simulation.hpp"
+
+namespace rovsmc {
+
+/// One run to report: the controller's name and what simulate() returned.
+struct RunRecord {
+  std::string name;
+  SimulationResult result;
+};
+
+/// The JSON document (UTF-8, 2-space indent, keys in a fixed order, non-finite as null,
+/// numbers in shortest round-trip form). `scenario_source` names where the scenario came from.
+std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
+                         const std::string& scenario_source);
+
+}  // namespace rovsmc

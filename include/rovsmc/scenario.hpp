@@ -1,0 +1,81 @@
+// Scenarios: the whole experiment of Section IV -- time grid, plant (Table I), thrusters,
+// model error, reference, disturbance, initial values and the controllers to compare
+// (Table II) -- as a YAML file. Parsed on top of the paper's values, overridden from the
+// command line (--set KEY.PATH=VALUE), validated completely, and written back resolved.
+//
+// scenarios/paper.yaml documents the schema; the same text is compiled into the library as
+// the default scenario (default_scenario_yaml()).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rovsmc/closed_loop.hpp"
+#include "rovsmc/presets.hpp"
+#include "rovsmc/simulation.hpp"
+
+namespace rovsmc {
+
+/// One observer-controller pair of a scenario, under the name its outputs are written as.
+struct NamedController {
+  std::string name;  ///< [A-Za-z0-9_-]+ (it becomes part of file names)
+  ControllerParameters parameters;
+};
+
+/// Everything one comparison needs. A Scenario returned by this module is always valid: every
+/// value was range-checked when it was parsed. (A default-constructed Scenario has no
+/// controllers and a zero reference; use default_scenario() for the paper's.)
+struct Scenario {
+  SimulationSettings simulation;
+  /// Plant, nominal scale, thrusters, reference and disturbance. `loop.controller` is unused
+  /// here: each run takes its controller from `controllers`.
+  ClosedLoopParameters loop;
+  InitialConditions initial;
+  std::vector<NamedController> controllers;  ///< in file order, at least one
+
+  /// The controller called `name`, or nullptr.
+  const NamedController* find(std::string_view name) const;
+};
+
+/// A scenario that cannot be read, parsed or validated, or a malformed override. The message
+/// is complete and meant for the user, e.g.
+///   `scenarios/x.yaml:12:14: controllers.antsmc.law.alpha: 2.5 is out of range; allowed: 1
+///   (SMC) or 1 < alpha < 2 (...)`
+/// or, for a value that came from an override, `--set KEY=VALUE: KEY: ...`.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The paper's scenario (Section IV, Tables I and II) with the controllers antsmc, ntsmc and
+/// smc. Equal to parsing scenarios/paper.yaml.
+Scenario default_scenario();
+
+/// The text of scenarios/paper.yaml, compiled in: the default scenario, with its comments.
+std::string_view default_scenario_yaml();
+
+/// Reads and parses the scenario file at `path`, then applies `overrides` in order (each
+/// `KEY.PATH=VALUE`, VALUE a YAML flow value). Throws ScenarioError.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Parses scenario text; `source_name` (usually the file name) prefixes error locations.
+/// Missing keys take the paper's values; a `controllers` map replaces the default set.
+/// Throws ScenarioError.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
+                        const std::vector<std::string>& overrides = {});
+
+/// The default scenario with `overrides` applied to its YAML text. Throws ScenarioError.
+Scenario default_scenario_with(const std::vector<std::string>& overrides);
+
+/// A hint for a mistyped name, as the scenario's own messages give it: "; did you mean
+/// 'CLOSEST'?" when a candidate is close (small edit distance, case-insensitive, or `name` a
+/// prefix of it), else "; allowed: A, B, C"; empty when there are no candidates.
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
+
+/// The scenario as YAML with every key explicit and every double in shortest round-trip form:
+/// parse_scenario(to_yaml(s), ...) reproduces `s` bit for bit (`loop.controller` excepted).
+std::string to_yaml(const Scenario& scenario);
+
+}  // namespace rovsmc

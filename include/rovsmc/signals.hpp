@@ -1,0 +1,52 @@
+// Time signals of the scenario: the reference trajectory eta_d(t) and the disturbance d(t).
+//
+// Each DOF is offset + amplitude sin(2 pi frequency t + phase); amplitude 0 (or frequency 0)
+// gives a constant. Section IV uses eta_d = 0.1 sin(0.1 pi t) and d = 0.1 sin(0.2 pi t) on all
+// four DOF.
+#pragma once
+
+#include "rovsmc/types.hpp"
+
+namespace rovsmc {
+
+/// A sine per DOF. Units follow the DOF: m or rad for a reference, N or N m for a disturbance.
+struct SineParameters {
+  Vec4 amplitude = Vec4::Zero();
+  Vec4 frequency_hz = Vec4::Zero();  ///< [Hz]
+  Vec4 phase = Vec4::Zero();         ///< [rad]
+  Vec4 offset = Vec4::Zero();
+};
+
+/// The same sine, amplitude sin(2 pi frequency_hz t), on all four DOF.
+inline SineParameters uniform_sine(double amplitude, double frequency_hz) {
+  SineParameters p;
+  p.amplitude.setConstant(amplitude);
+  p.frequency_hz.setConstant(frequency_hz);
+  return p;
+}
+
+/// Value and first two time derivatives of a signal at one instant.
+struct SignalSample {
+  Vec4 value;
+  Vec4 rate;          ///< d/dt
+  Vec4 acceleration;  ///< d^2/dt^2
+};
+
+/// Evaluates a per-DOF sine and its analytic derivatives. Immutable.
+class SineSignal {
+ public:
+  explicit SineSignal(const SineParameters& parameters = {});
+
+  const SineParameters& parameters() const { return parameters_; }
+
+  /// Value only (one sine per DOF).
+  Vec4 value(double t) const;
+  /// Value, rate and acceleration (one sine and one cosine per DOF).
+  SignalSample sample(double t) const;
+
+ private:
+  SineParameters parameters_;
+  Vec4 omega_;  // 2 pi f [rad/s]
+};
+
+}  // namespace rovsmc

@@ -1,0 +1,65 @@
+// Fixed-step simulation of the closed loop with RK4, streaming log rows to a sink and
+// accumulating metrics on every step.
+#pragma once
+
+#include <cstdint>
+
+#include "rovsmc/closed_loop.hpp"
+#include "rovsmc/metrics.hpp"
+
+namespace rovsmc {
+
+/// Time grid and numerical guards of a run. Defaults are Section IV's.
+struct SimulationSettings {
+  double duration = 50.0;          ///< [s], an integer multiple of `step`
+  double step = 0.0002;            ///< RK4 step [s]
+  double log_interval = 0.001;     ///< time between log rows [s], an integer multiple of `step`
+  double settling_time = 10.0;     ///< metrics after this time count as steady state [s]
+  double convergence_band = 0.01;  ///< |eta - eta_d| band for convergence time [m, rad]
+  double observer_convergence_band = 1e-3;  ///< |eta - eta_hat| band [m, rad]
+  double divergence_limit = 1e6;            ///< |state component| above this is a runaway
+
+  std::int64_t steps() const;      ///< duration / step
+  std::int64_t log_every() const;  ///< log_interval / step
+};
+
+/// One logged instant: the state and the quantities computed from it.
+struct LogRow {
+  double t = 0.0;
+  const ClosedLoopState* state = nullptr;
+  const ClosedLoopOutputs* outputs = nullptr;
+};
+
+/// Receives log rows. Called outside the right-hand side, once per `log_interval`.
+class LogSink {
+ public:
+  virtual ~LogSink() = default;
+  virtual void write(const LogRow& row) = 0;
+};
+
+/// Where and why a run stopped early.
+struct NumericalFault {
+  double time = 0.0;     ///< [s]
+  int state_index = -1;  ///< component of ClosedLoopState::x, see state_name()
+  double value = 0.0;    ///< its value (non-finite or beyond divergence_limit)
+};
+
+struct SimulationResult {
+  Metrics metrics;
+  bool ok = true;
+  NumericalFault fault;  ///< set when !ok
+  ClosedLoopState final_state;
+  double final_time = 0.0;
+};
+
+/// Runs the closed loop from `initial` over the settings' time grid. `sink` may be null.
+/// A numerical fault stops the run and is reported in the result (never thrown); the sink has
+/// then received every row up to the fault.
+SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
+                          const SimulationSettings& settings, LogSink* sink = nullptr);
+
+/// Time of step k on a grid of step h: k / (1/h) when 1/h is an integer (so 0.001 prints as
+/// 0.001), k h otherwise.
+double grid_time(std::int64_t k, double h);
+
+}  // namespace rovsmc

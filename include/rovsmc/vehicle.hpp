@@ -1,0 +1,89 @@
+// The 4-DOF ROV model, eqs. (1)-(6) and Table I of the paper.
+//
+//   eta_dot = J(psi) nu                                   (earth-fixed NED, z down)
+//   M nu_dot + C(nu) nu + D(nu) nu + g = tau + J^T(psi) d  (body-fixed)
+//
+// The same functions evaluate the true plant (Table I) and the nominal model used by the
+// observer and the controller (Table I scaled, see `scaled`).
+#pragma once
+
+#include "rovsmc/types.hpp"
+
+namespace rovsmc {
+
+/// Hydrodynamic derivatives in Fossen's notation (SNAME), one per DOF (u, v, w, r).
+struct Derivatives4 {
+  double surge = 0.0;  ///< X_*
+  double sway = 0.0;   ///< Y_*
+  double heave = 0.0;  ///< Z_*
+  double yaw = 0.0;    ///< N_*
+  Vec4 vec() const { return Vec4(surge, sway, heave, yaw); }
+};
+
+/// Physical parameters of the vehicle; the defaults are Table I (POLARIS ROV).
+struct VehicleParameters {
+  double mass = 5.1;       ///< m [kg]
+  double weight = 50.0;    ///< W [N]
+  double buoyancy = 50.4;  ///< W_B [N]
+  double inertia_z = 0.9;  ///< I_z [kg m^2]
+  /// X_udot, Y_vdot, Z_wdot [kg]; N_rdot [kg m^2]. Negative for a real vehicle.
+  Derivatives4 added_mass{-3.3, -4.3, -6.4, -1.8};
+  /// X_u, Y_v, Z_w [kg/s]; N_r [kg m^2/(s rad)]. Negative for a real vehicle.
+  Derivatives4 linear_damping{-11.2, -13.5, -16.5, -9.6};
+  /// X_u|u|, Y_v|v|, Z_w|w| [kg/m]; N_r|r| [kg m^2/rad^2]. Negative for a real vehicle.
+  Derivatives4 quadratic_damping{-3.2, -2.7, -3.5, -1.3};
+};
+
+/// Every parameter multiplied by `factor` (Section IV: the nominal model is 0.8 x Table I).
+VehicleParameters scaled(const VehicleParameters& p, double factor);
+
+/// Constant quantities derived once from the parameters; the state-dependent matrices are
+/// evaluated by the functions below. Immutable after construction.
+class VehicleModel {
+ public:
+  explicit VehicleModel(const VehicleParameters& parameters = {});
+
+  const VehicleParameters& parameters() const { return parameters_; }
+
+  /// Diagonal of M = diag(m - X_udot, m - Y_vdot, m - Z_wdot, I_z - N_rdot), eq. (3).
+  const Vec4& inertia() const { return inertia_; }
+  Mat4 inertia_matrix() const { return inertia_.asDiagonal(); }
+
+  /// C(nu), eq. (4), skew-symmetric. **Erratum**: entry (2,4) is +M2 u, not the printed -M2 u.
+  Mat4 coriolis(const Vec4& nu) const;
+  /// C(nu) nu without forming the matrix.
+  Vec4 coriolis_times(const Vec4& nu) const;
+
+  /// Diagonal of D(nu) = -diag(X_u + X_u|u| |u|, ...), eq. (5). **Erratum**: |u| and the minus
+  /// sign, so that D > 0 with Table I's negative derivatives (Property 1).
+  Vec4 damping(const Vec4& nu) const;
+  Mat4 damping_matrix(const Vec4& nu) const { return damping(nu).asDiagonal(); }
+
+  /// g = [0, 0, W_B - W, 0]^T, eq. (6): positive buoyancy pushes the vehicle up (z decreasing).
+  const Vec4& restoring() const { return restoring_; }
+
+  /// C(nu) nu + D(nu) nu + g: every term of the body-frame equation except inertia and input.
+  Vec4 bias_forces(const Vec4& nu) const;
+
+  /// nu_dot = M^-1 (tau_body - C(nu) nu - D(nu) nu - g), with tau_body every applied force.
+  Vec4 acceleration(const Vec4& nu, const Vec4& tau_body) const;
+
+ private:
+  VehicleParameters parameters_;
+  Vec4 inertia_;
+  Vec4 inertia_inverse_;
+  Vec4 restoring_;
+  double m1_;  // M1 = m - Y_vdot
+  double m2_;  // M2 = m - X_udot
+};
+
+/// J(psi), eq. (2): body-fixed velocity to earth-fixed rate. Orthogonal, so J^-1 = J^T.
+Mat4 rotation(double psi);
+/// dJ/dpsi, so that J_dot = r dJ/dpsi.
+Mat4 rotation_derivative(double psi);
+
+/// J(psi) v and J(psi)^T v with the sine and cosine of psi given (no trigonometry).
+Vec4 rotate(double c, double s, const Vec4& v);
+Vec4 rotate_transposed(double c, double s, const Vec4& v);
+
+}  // namespace rovsmc

@@ -1,0 +1,56 @@
+#include "rovsmc/presets.hpp"
+
+namespace rovsmc {
+
+namespace {
+Vec4 all(double v) {
+  return Vec4::Constant(v);
+}
+
+ControllerParameters fixed_gain_preset(double alpha) {
+  ControllerParameters c;
+  c.observer.gamma1 = all(8.0);
+  c.observer.gamma2 = GainLaw::fixed(all(3.0));
+  c.observer.filter_time_constant = 0.005;
+  c.law.alpha = all(alpha);
+  c.law.beta = all(1.0);
+  c.law.k1 = all(0.0);
+  c.law.k2 = all(0.0);
+  c.law.phi = all(3.0 / 7.0);  // unused with k2 = 0
+  c.law.gain = GainLaw::fixed(all(3.0));
+  c.law.boundary_layer = all(0.0);
+  return c;
+}
+}  // namespace
+
+ControllerParameters antsmc_preset() {
+  ControllerParameters c;
+  c.observer.gamma1 = all(8.0);
+  c.observer.gamma2 = GainLaw::adapted(all(9.0), all(0.05), all(0.0));
+  c.observer.filter_time_constant = 0.005;
+  c.law.alpha = all(9.0 / 7.0);
+  c.law.beta = all(1.0);
+  c.law.k1 = all(1.0);
+  c.law.k2 = all(1.0);
+  c.law.phi = all(3.0 / 7.0);
+  c.law.gain = GainLaw::adapted(all(9.0), all(0.05), all(0.0));
+  c.law.boundary_layer = all(0.0);
+  return c;
+}
+
+ControllerParameters ntsmc_preset() {
+  return fixed_gain_preset(9.0 / 7.0);
+}
+
+ControllerParameters smc_preset() {
+  return fixed_gain_preset(1.0);
+}
+
+std::optional<ControllerParameters> preset(std::string_view name) {
+  if (name == "antsmc") return antsmc_preset();
+  if (name == "ntsmc") return ntsmc_preset();
+  if (name == "smc") return smc_preset();
+  return std::nullopt;
+}
+
+}  // namespace rovsmc

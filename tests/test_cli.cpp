@@ -1,0 +1,234 @@
+// The command-line contract: files, CSV shape, exit statuses and messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Result rovsmc(const std::string& arguments) {
+  const std::string command = std::string(ROVSMC_CLI) + " " + arguments + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("rovsmc_cli_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path write_file(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path path = dir / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+constexpr const char* kHeader =
+    "t,x,y,z,psi,u,v,w,r,x_hat,y_hat,z_hat,psi_hat,u_hat,v_hat,w_hat,r_hat,x_d,y_d,z_d,psi_d,"
+    "tau_x,tau_y,tau_z,tau_psi,u1,u2,u3,u4,u5,s_x,s_y,s_z,s_psi,K_x,K_y,K_z,K_psi,gamma2_x,"
+    "gamma2_y,gamma2_z,gamma2_psi";
+
+const std::string kShort = "--set simulation.duration=1 --set simulation.settling_time=0.5";
+
+TEST(Cli, RunWritesOneCsvPerControllerAndMetrics) {
+  const fs::path dir = fresh_dir("run");
+  const Result r = rovsmc("run " + kShort + " --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(listing(dir),
+            (std::vector<std::string>{"antsmc.csv", "metrics.json", "ntsmc.csv", "smc.csv"}));
+  const std::vector<std::string> rows = lines(read(dir / "antsmc.csv"));
+  ASSERT_EQ(rows.size(), 1u + 1001u);  // header, t = 0, 0.001, ..., 1
+  EXPECT_EQ(rows[0], kHeader);
+  EXPECT_EQ(rows[1].substr(0, 2), "0,");
+  EXPECT_EQ(rows[2].substr(0, 6), "0.001,");
+  EXPECT_EQ(rows.back().substr(0, 2), "1,");
+  EXPECT_EQ(std::count(rows[1].begin(), rows[1].end(), ','), 41);
+  // Initial values of Section IV in the first row: eta = -0.2, nu = 0, eta_hat = 0, nu_hat = -0.2.
+  EXPECT_EQ(rows[1].substr(0, 40), "0,-0.2,-0.2,-0.2,-0.2,0,0,0,0,0,0,0,0,-0");
+  const std::string metrics = read(dir / "metrics.json");
+  for (const char* key :
+       {"\"antsmc\"", "\"ntsmc\"", "\"smc\"", "\"tracking_rms\"", "\"convergence_time\"",
+        "\"observer_convergence_time\"", "\"velocity_estimate_rms\"", "\"tau_total_variation\"",
+        "\"thrust_total_variation\"", "\"control_energy\"", "\"saturation_fraction\"",
+        "\"final_gain\"", "\"final_gamma2\""}) {
+    EXPECT_NE(metrics.find(key), std::string::npos) << key;
+  }
+}
+
+TEST(Cli, SelectedControllerOnly) {
+  const fs::path dir = fresh_dir("select");
+  const Result r = rovsmc("run " + kShort + " --controller ntsmc --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"metrics.json", "ntsmc.csv"}));
+}
+
+TEST(Cli, RunsAreByteIdenticalAndScenarioRoundTrips) {
+  const fs::path a = fresh_dir("det_a");
+  const fs::path b = fresh_dir("det_b");
+  const fs::path c = fresh_dir("det_c");
+  ASSERT_EQ(rovsmc("run " + kShort + " -q --out " + a.string()).status, 0);
+  ASSERT_EQ(rovsmc("run " + kShort + " -q --out " + b.string()).status, 0);
+  // The resolved scenario, printed and read back, gives the same bytes again.
+  const Result printed = rovsmc("scenario " + kShort);
+  ASSERT_EQ(printed.status, 0) << printed.output;
+  const fs::path file = write_file(c, "resolved.yaml", printed.output);
+  ASSERT_EQ(rovsmc("run -q --scenario " + file.string() + " --out " + c.string()).status, 0);
+  for (const char* name : {"antsmc.csv", "ntsmc.csv", "smc.csv"}) {
+    EXPECT_EQ(read(a / name), read(b / name)) << name;
+    EXPECT_EQ(read(a / name), read(c / name)) << name;
+  }
+  EXPECT_EQ(read(a / "metrics.json"), read(b / "metrics.json"));
+}
+
+TEST(Cli, ShippedPaperScenarioEqualsBuiltIn) {
+  const Result builtin = rovsmc("scenario");
+  const Result shipped =
+      rovsmc(std::string("scenario --scenario ") + ROVSMC_SOURCE_DIR + "/scenarios/paper.yaml");
+  ASSERT_EQ(builtin.status, 0);
+  ASSERT_EQ(shipped.status, 0) << shipped.output;
+  EXPECT_EQ(builtin.output, shipped.output);
+}
+
+TEST(Cli, CheckAcceptsAGoodFile) {
+  const Result r = rovsmc(std::string("check ") + ROVSMC_SOURCE_DIR + "/scenarios/paper.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("ok"), std::string::npos);
+}
+
+struct BadInput {
+  std::string name;
+  std::string yaml;                   // scenario file contents ("" = no file)
+  std::string arguments;              // after "check FILE" or "run"
+  std::vector<std::string> expected;  // substrings of the message
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoNamingTheProblem) {
+  const BadInput& c = GetParam();
+  const fs::path dir = fresh_dir("bad_" + c.name);
+  std::string arguments;
+  if (!c.yaml.empty()) {
+    const fs::path file = write_file(dir, "s.yaml", c.yaml);
+    arguments = "check " + file.string() + " " + c.arguments;
+  } else {
+    arguments = c.arguments + " --out " + (dir / "out").string();
+  }
+  const Result r = rovsmc(arguments);
+  EXPECT_EQ(r.status, 2) << r.output;
+  for (const std::string& s : c.expected) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << "missing '" << s << "' in: " << r.output;
+  }
+  // Nothing written for bad input.
+  EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Messages, CliBadInput,
+    ::testing::Values(
+        BadInput{"syntax", "simulation: {duration: 5\n", "", {"s.yaml:", "line"}},
+        BadInput{"unknown_key", "vehicle:\n  mas: 5\n", "", {"s.yaml:2:", "vehicle.mas", "mass"}},
+        BadInput{"wrong_type",
+                 "simulation:\n  duration: abc\n",
+                 "",
+                 {"s.yaml:2:", "simulation.duration"}},
+        BadInput{"alpha",
+                 "controllers:\n  ntsmc:\n    law: {alpha: 2.5}\n",
+                 "",
+                 {"s.yaml:3:", "controllers.ntsmc.law.alpha", "(1, 2)"}},
+        BadInput{"step_gt_duration",
+                 "simulation: {duration: 1, step: 2}\n",
+                 "",
+                 {"s.yaml:1:", "simulation.step"}},
+        BadInput{"negative_gain",
+                 "controllers:\n  smc:\n    observer: {gamma1: -8}\n",
+                 "",
+                 {"s.yaml:3:", "controllers.smc.observer.gamma1"}},
+        BadInput{"zero_time_constant",
+                 "thrusters:\n  time_constant: 0\n",
+                 "",
+                 {"s.yaml:2:", "thrusters.time_constant"}},
+        BadInput{"non_finite",
+                 "reference:\n  amplitude: .nan\n",
+                 "",
+                 {"s.yaml:2:", "reference.amplitude"}},
+        BadInput{
+            "wrong_length", "initial:\n  eta: [1, 2, 3]\n", "", {"s.yaml:2:", "initial.eta", "4"}},
+        BadInput{"override_range",
+                 "",
+                 "run --set simulation.step=-1",
+                 {"--set simulation.step=-1", "simulation.step"}},
+        BadInput{"override_unknown",
+                 "",
+                 "run --set simulation.durations=5",
+                 {"simulation.durations", "duration"}},
+        BadInput{"missing_file", "", "run --scenario /nonexistent/x.yaml", {"/nonexistent/x.yaml"}},
+        BadInput{"unknown_controller", "", "run --controller antsmx", {"antsmx", "antsmc"}},
+        BadInput{"usage", "", "run --no-such-option", {"--no-such-option"}},
+        BadInput{"no_subcommand", "", "", {"subcommand"}}),
+    [](const auto& test_info) { return test_info.param.name; });
+
+TEST(Cli, NumericalFailureExitsThreeWithPartialCsv) {
+  // A divergence limit below the initial |eta| = 0.2 trips the runaway guard on the first step.
+  const fs::path dir = fresh_dir("numerical");
+  const Result r =
+      rovsmc("run " + kShort + " --controller smc --set simulation.divergence_limit=0.1 --out " +
+             dir.string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("t = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("eta.x"), std::string::npos) << r.output;
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"metrics.json", "smc.partial.csv"}));
+  EXPECT_NE(read(dir / "metrics.json").find("\"diverged\""), std::string::npos);
+  EXPECT_EQ(lines(read(dir / "smc.partial.csv"))[0], kHeader);
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(rovsmc("--help").status, 0);
+  const Result v = rovsmc("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.output.find("rovsmc"), std::string::npos);
+}
+
+}  // namespace

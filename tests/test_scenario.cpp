@@ -1,0 +1,846 @@
+// Scenario files: the paper's scenario as the default, the schema's forms (fractions, per-DOF
+// lists, gains, presets), --set overrides, exact round trips through to_yaml, and one clear
+// error per class of bad input.
+#include "rovsmc/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+// The repository root, so that the test finds scenarios/paper.yaml from any build directory.
+#ifndef ROVSMC_SOURCE_DIR
+#define ROVSMC_SOURCE_DIR ""
+#endif
+
+namespace rovsmc {
+namespace {
+
+using Overrides = std::vector<std::string>;
+
+std::string paper_yaml_path() {
+  for (const std::string& dir : {std::string(ROVSMC_SOURCE_DIR), std::string("."),
+                                 std::string(".."), std::string("../..")}) {
+    if (dir.empty()) continue;
+    std::string path = dir + "/scenarios/paper.yaml";
+    if (std::ifstream(path).good()) return path;
+  }
+  return "";
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  std::string path = testing::TempDir() + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+Vec4 v4(double a, double b, double c, double d) {
+  return Vec4(a, b, c, d);
+}
+Vec4 all(double v) {
+  return Vec4::Constant(v);
+}
+
+// --- Bit-for-bit comparison of every field a scenario file can set.
+
+bool same(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+void expect_same(double a, double b, const std::string& what) {
+  EXPECT_TRUE(same(a, b)) << what << ": " << a << " vs " << b;
+}
+void expect_same(const Vec4& a, const Vec4& b, const std::string& what) {
+  for (int i = 0; i < kDof; ++i) expect_same(a[i], b[i], what + "[" + std::to_string(i) + "]");
+}
+void expect_same(const Derivatives4& a, const Derivatives4& b, const std::string& what) {
+  expect_same(a.vec(), b.vec(), what);
+}
+void expect_same(const GainLaw& a, const GainLaw& b, const std::string& what) {
+  EXPECT_EQ(a.adaptive, b.adaptive) << what;
+  expect_same(a.initial, b.initial, what + ".initial");
+  expect_same(a.rate, b.rate, what + ".rate");
+  expect_same(a.leakage, b.leakage, what + ".leakage");
+}
+void expect_same(const SineParameters& a, const SineParameters& b, const std::string& what) {
+  expect_same(a.amplitude, b.amplitude, what + ".amplitude");
+  expect_same(a.frequency_hz, b.frequency_hz, what + ".frequency_hz");
+  expect_same(a.phase, b.phase, what + ".phase");
+  expect_same(a.offset, b.offset, what + ".offset");
+}
+void expect_same(const ControllerParameters& a, const ControllerParameters& b,
+                 const std::string& what) {
+  expect_same(a.observer.gamma1, b.observer.gamma1, what + ".observer.gamma1");
+  expect_same(a.observer.gamma2, b.observer.gamma2, what + ".observer.gamma2");
+  expect_same(a.observer.filter_time_constant, b.observer.filter_time_constant,
+              what + ".observer.filter_time_constant");
+  expect_same(a.law.alpha, b.law.alpha, what + ".law.alpha");
+  expect_same(a.law.beta, b.law.beta, what + ".law.beta");
+  expect_same(a.law.k1, b.law.k1, what + ".law.k1");
+  expect_same(a.law.k2, b.law.k2, what + ".law.k2");
+  expect_same(a.law.phi, b.law.phi, what + ".law.phi");
+  expect_same(a.law.boundary_layer, b.law.boundary_layer, what + ".law.boundary_layer");
+  expect_same(a.law.gain, b.law.gain, what + ".law.gain");
+}
+
+void expect_identical(const Scenario& a, const Scenario& b) {
+  const SimulationSettings& s = a.simulation;
+  const SimulationSettings& t = b.simulation;
+  expect_same(s.duration, t.duration, "simulation.duration");
+  expect_same(s.step, t.step, "simulation.step");
+  expect_same(s.log_interval, t.log_interval, "simulation.log_interval");
+  expect_same(s.settling_time, t.settling_time, "simulation.settling_time");
+  expect_same(s.convergence_band, t.convergence_band, "simulation.convergence_band");
+  expect_same(s.observer_convergence_band, t.observer_convergence_band,
+              "simulation.observer_convergence_band");
+  expect_same(s.divergence_limit, t.divergence_limit, "simulation.divergence_limit");
+
+  const VehicleParameters& v = a.loop.plant;
+  const VehicleParameters& w = b.loop.plant;
+  expect_same(v.mass, w.mass, "vehicle.mass");
+  expect_same(v.weight, w.weight, "vehicle.weight");
+  expect_same(v.buoyancy, w.buoyancy, "vehicle.buoyancy");
+  expect_same(v.inertia_z, w.inertia_z, "vehicle.inertia_z");
+  expect_same(v.added_mass, w.added_mass, "vehicle.added_mass");
+  expect_same(v.linear_damping, w.linear_damping, "vehicle.linear_damping");
+  expect_same(v.quadratic_damping, w.quadratic_damping, "vehicle.quadratic_damping");
+
+  const ThrusterParameters& p = a.loop.thrusters;
+  const ThrusterParameters& q = b.loop.thrusters;
+  expect_same(p.angle_deg, q.angle_deg, "thrusters.angle_deg");
+  expect_same(p.lever_arm, q.lever_arm, "thrusters.lever_arm");
+  expect_same(p.max_forward, q.max_forward, "thrusters.max_forward");
+  expect_same(p.max_backward, q.max_backward, "thrusters.max_backward");
+  expect_same(p.time_constant, q.time_constant, "thrusters.time_constant");
+  EXPECT_EQ(p.saturate, q.saturate) << "thrusters.saturate";
+
+  expect_same(a.loop.nominal_scale, b.loop.nominal_scale, "nominal_scale");
+  expect_same(a.loop.reference, b.loop.reference, "reference");
+  expect_same(a.loop.disturbance, b.loop.disturbance, "disturbance");
+
+  expect_same(a.initial.eta, b.initial.eta, "initial.eta");
+  expect_same(a.initial.nu, b.initial.nu, "initial.nu");
+  expect_same(a.initial.eta_hat, b.initial.eta_hat, "initial.eta_hat");
+  expect_same(a.initial.nu_hat, b.initial.nu_hat, "initial.nu_hat");
+
+  ASSERT_EQ(a.controllers.size(), b.controllers.size());
+  for (std::size_t i = 0; i < a.controllers.size(); ++i) {
+    EXPECT_EQ(a.controllers[i].name, b.controllers[i].name);
+    expect_same(a.controllers[i].parameters, b.controllers[i].parameters,
+                "controllers." + a.controllers[i].name);
+  }
+}
+
+// --- Errors.
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ScenarioError thrown";
+  return "";
+}
+
+std::string parse_error(const std::string& yaml, const Overrides& overrides = {}) {
+  return error_of([&] { parse_scenario(yaml, "x.yaml", overrides); });
+}
+
+std::string override_error(const Overrides& overrides) {
+  return error_of([&] { default_scenario_with(overrides); });
+}
+
+testing::AssertionResult contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return testing::AssertionSuccess();
+  return testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
+}
+
+// ---------------------------------------------------------------------------------------------
+// The paper's scenario.
+
+TEST(PaperScenario, FileIsTheEmbeddedDefaultText) {
+  const std::string path = paper_yaml_path();
+  ASSERT_FALSE(path.empty()) << "scenarios/paper.yaml not found; define ROVSMC_SOURCE_DIR";
+  EXPECT_EQ(read_text(path), std::string(default_scenario_yaml()))
+      << "scenarios/paper.yaml and the text embedded in src/scenario.cpp differ";
+}
+
+TEST(PaperScenario, FileAndEmbeddedTextParseToTheDefault) {
+  const std::string path = paper_yaml_path();
+  ASSERT_FALSE(path.empty()) << "scenarios/paper.yaml not found; define ROVSMC_SOURCE_DIR";
+  expect_identical(load_scenario(path), default_scenario());
+  expect_identical(parse_scenario(std::string(default_scenario_yaml()), "embedded"),
+                   default_scenario());
+  expect_identical(default_scenario_with({}), default_scenario());
+}
+
+TEST(PaperScenario, SectionIvSettings) {
+  const Scenario s = default_scenario();
+  EXPECT_EQ(s.simulation.step, 0.0002);  // RK4 step
+  EXPECT_EQ(s.simulation.duration, 50.0);
+  EXPECT_EQ(s.simulation.steps(), 250000);
+  EXPECT_EQ(s.loop.nominal_scale, 0.8);             // model 20% smaller than the plant
+  EXPECT_EQ(s.loop.reference.amplitude, all(0.1));  // eta_d = 0.1 sin(0.1 pi t)
+  EXPECT_EQ(s.loop.reference.frequency_hz, all(0.05));
+  EXPECT_EQ(s.loop.reference.phase, all(0.0));
+  EXPECT_EQ(s.loop.disturbance.amplitude, all(0.1));  // d = 0.1 sin(0.2 pi t)
+  EXPECT_EQ(s.loop.disturbance.frequency_hz, all(0.1));
+  EXPECT_EQ(s.initial.eta, all(-0.2));
+  EXPECT_EQ(s.initial.nu, all(0.0));
+  EXPECT_EQ(s.initial.eta_hat, all(0.0));
+  EXPECT_EQ(s.initial.nu_hat, all(-0.2));
+}
+
+TEST(PaperScenario, TableOneVehicleAndThrusters) {
+  const Scenario s = default_scenario();
+  const VehicleParameters& v = s.loop.plant;
+  EXPECT_EQ(v.mass, 5.1);
+  EXPECT_EQ(v.weight, 50.0);
+  EXPECT_EQ(v.buoyancy, 50.4);
+  EXPECT_EQ(v.inertia_z, 0.9);
+  EXPECT_EQ(v.added_mass.vec(), v4(-3.3, -4.3, -6.4, -1.8));
+  EXPECT_EQ(v.linear_damping.vec(), v4(-11.2, -13.5, -16.5, -9.6));
+  EXPECT_EQ(v.quadratic_damping.vec(), v4(-3.2, -2.7, -3.5, -1.3));
+  const ThrusterParameters& t = s.loop.thrusters;
+  EXPECT_EQ(t.angle_deg, 30.0);
+  EXPECT_EQ(t.lever_arm, 0.1);
+  EXPECT_EQ(t.max_forward, 1.6);
+  EXPECT_EQ(t.max_backward, -3.2);
+  EXPECT_EQ(t.time_constant, 0.2);
+  EXPECT_TRUE(t.saturate);
+}
+
+TEST(PaperScenario, TableTwoControllers) {
+  const Scenario s = default_scenario();
+  ASSERT_EQ(s.controllers.size(), 3u);
+  EXPECT_EQ(s.controllers[0].name, "antsmc");
+  EXPECT_EQ(s.controllers[1].name, "ntsmc");
+  EXPECT_EQ(s.controllers[2].name, "smc");
+
+  // ANTSMC: ASMO with adaptive gamma2 (p0 = 9, eps0 = 0.05) and adaptive K (p = 9, eps = 0.05),
+  // both from 0; alpha = 9/7, k1 = k2 = 1, phi = 3/7.
+  const ControllerParameters& a = s.find("antsmc")->parameters;
+  EXPECT_EQ(a.observer.gamma1, all(8.0));
+  EXPECT_TRUE(a.observer.gamma2.adaptive);
+  EXPECT_EQ(a.observer.gamma2.rate, all(9.0));
+  EXPECT_EQ(a.observer.gamma2.leakage, all(0.05));
+  EXPECT_EQ(a.observer.gamma2.initial, all(0.0));
+  EXPECT_EQ(a.law.alpha, all(9.0 / 7.0));
+  EXPECT_EQ(a.law.beta, all(1.0));
+  EXPECT_EQ(a.law.k1, all(1.0));
+  EXPECT_EQ(a.law.k2, all(1.0));
+  EXPECT_EQ(a.law.phi, all(3.0 / 7.0));
+  EXPECT_TRUE(a.law.gain.adaptive);
+  EXPECT_EQ(a.law.gain.rate, all(9.0));
+  EXPECT_EQ(a.law.gain.leakage, all(0.05));
+  EXPECT_EQ(a.law.gain.initial, all(0.0));
+  EXPECT_EQ(a.law.boundary_layer, all(0.0));
+
+  // NTSMC (eq. 63): SMO with gamma2 = 3, fixed K = 3, k1 = k2 = 0, alpha = 9/7.
+  const ControllerParameters& n = s.find("ntsmc")->parameters;
+  EXPECT_FALSE(n.observer.gamma2.adaptive);
+  EXPECT_EQ(n.observer.gamma2.initial, all(3.0));
+  EXPECT_FALSE(n.law.gain.adaptive);
+  EXPECT_EQ(n.law.gain.initial, all(3.0));
+  EXPECT_EQ(n.law.k1, all(0.0));
+  EXPECT_EQ(n.law.k2, all(0.0));
+  EXPECT_EQ(n.law.alpha, all(9.0 / 7.0));
+
+  // SMC (eq. 64): NTSMC with alpha = 1.
+  const ControllerParameters& m = s.find("smc")->parameters;
+  EXPECT_EQ(m.law.alpha, all(1.0));
+  EXPECT_EQ(m.law.gain.initial, all(3.0));
+
+  // The presets are the same numbers.
+  expect_same(a, antsmc_preset(), "antsmc");
+  expect_same(n, ntsmc_preset(), "ntsmc");
+  expect_same(m, smc_preset(), "smc");
+}
+
+TEST(PaperScenario, FindByName) {
+  const Scenario s = default_scenario();
+  ASSERT_NE(s.find("ntsmc"), nullptr);
+  EXPECT_EQ(s.find("ntsmc")->name, "ntsmc");
+  EXPECT_EQ(s.find("nope"), nullptr);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The schema's forms.
+
+TEST(ParseScenario, EmptyOrCommentOnlyFileIsTheDefault) {
+  expect_identical(parse_scenario("", "empty.yaml"), default_scenario());
+  expect_identical(parse_scenario("# nothing here\n", "comment.yaml"), default_scenario());
+}
+
+TEST(ParseScenario, MissingKeysTakeThePapersValues) {
+  const Scenario s = parse_scenario("vehicle:\n  mass: 6\nsimulation: {duration: 20}\n", "x");
+  Scenario expected = default_scenario();
+  expected.loop.plant.mass = 6.0;
+  expected.simulation.duration = 20.0;
+  expect_identical(s, expected);
+}
+
+TEST(ParseScenario, EmptySectionIsAllDefaults) {
+  expect_identical(parse_scenario("vehicle:\nthrusters:\n", "x"), default_scenario());
+}
+
+TEST(ParseScenario, FractionsAreExactQuotients) {
+  const Scenario s = parse_scenario(
+      "controllers:\n"
+      "  antsmc:\n"
+      "    law: {alpha: 7/5, phi: 1/3}\n"
+      "reference: {offset: [-3/7, 1.5/0.5, +2/4, 1e-1/2]}\n",
+      "x");
+  const ControllerParameters& a = s.find("antsmc")->parameters;
+  EXPECT_EQ(a.law.alpha, all(7.0 / 5.0));
+  EXPECT_EQ(a.law.phi, all(1.0 / 3.0));
+  EXPECT_EQ(s.loop.reference.offset, v4(-3.0 / 7.0, 3.0, 0.5, 0.05));
+}
+
+TEST(ParseScenario, ScalarsBroadcastAndListsArePerDof) {
+  const Scenario s = parse_scenario(
+      "reference: {amplitude: [0.1, 0, 0, 0.2], frequency_hz: 0.02}\n"
+      "initial: {eta: [1, 2, 3, 4]}\n"
+      "controllers:\n"
+      "  antsmc: {observer: {gamma1: [5, 6, 7, 8]}, law: {k1: 2}}\n",
+      "x");
+  EXPECT_EQ(s.loop.reference.amplitude, v4(0.1, 0, 0, 0.2));
+  EXPECT_EQ(s.loop.reference.frequency_hz, all(0.02));
+  EXPECT_EQ(s.initial.eta, v4(1, 2, 3, 4));
+  EXPECT_EQ(s.find("antsmc")->parameters.observer.gamma1, v4(5, 6, 7, 8));
+  EXPECT_EQ(s.find("antsmc")->parameters.law.k1, all(2.0));
+}
+
+TEST(ParseScenario, ControllersMapReplacesTheDefaultSetInFileOrder) {
+  const Scenario s = parse_scenario(
+      "controllers:\n"
+      "  smc: {}\n"
+      "  layered: {preset: antsmc, law: {boundary_layer: 0.02}}\n",
+      "x");
+  ASSERT_EQ(s.controllers.size(), 2u);
+  EXPECT_EQ(s.controllers[0].name, "smc");
+  EXPECT_EQ(s.controllers[1].name, "layered");
+  expect_same(s.controllers[0].parameters, smc_preset(), "smc");
+  ControllerParameters layered = antsmc_preset();
+  layered.law.boundary_layer = all(0.02);
+  expect_same(s.controllers[1].parameters, layered, "layered");
+  EXPECT_EQ(s.find("antsmc"), nullptr);
+}
+
+TEST(ParseScenario, ExplicitPresetOverridesTheName) {
+  const Scenario s = parse_scenario("controllers: {smc: {preset: ntsmc}}\n", "x");
+  expect_same(s.find("smc")->parameters, ntsmc_preset(), "smc");
+}
+
+TEST(ParseScenario, ControllerWithEveryKeyNeedsNoPreset) {
+  const Scenario s = parse_scenario(
+      "controllers:\n"
+      "  custom:\n"
+      "    observer: {gamma1: 8, gamma2: 3, filter_time_constant: 0.005}\n"
+      "    law: {alpha: 1, beta: 1, k1: 0, k2: 0, phi: 0.5, boundary_layer: 0, gain: 2}\n",
+      "x");
+  ControllerParameters expected = smc_preset();
+  expected.law.phi = all(0.5);
+  expected.law.gain = GainLaw::fixed(all(2.0));
+  expect_same(s.find("custom")->parameters, expected, "custom");
+}
+
+TEST(ParseScenario, GainForms) {
+  const Scenario s = parse_scenario(
+      "controllers:\n"
+      "  a: {preset: ntsmc, law: {gain: [1, 2, 3, 4]}}\n"
+      "  b: {preset: ntsmc, law: {gain: {adaptive: true, rate: 2, leakage: 0.1}}}\n"
+      "  c: {preset: antsmc, law: {gain: {adaptive: false, value: 5}}}\n"
+      "  d: {preset: antsmc, law: {gain: {adaptive: false}}}\n"
+      "  e: {preset: antsmc, law: {gain: {rate: 4}}}\n"
+      "  f: {preset: ntsmc, observer: {gamma2: {adaptive: false, initial: 2}}}\n",
+      "x");
+  const auto gain = [&](const char* name) { return s.find(name)->parameters.law.gain; };
+  expect_same(gain("a"), GainLaw::fixed(v4(1, 2, 3, 4)), "a");
+  // A fixed preset made adaptive starts at 0, as Table II's adaptive gains do.
+  expect_same(gain("b"), GainLaw::adapted(all(2.0), all(0.1), all(0.0)), "b");
+  expect_same(gain("c"), GainLaw::fixed(all(5.0)), "c");
+  // adaptive: false freezes the gain at its initial value.
+  expect_same(gain("d"), GainLaw::fixed(all(0.0)), "d");
+  // Missing keys of an adaptive gain come from the adaptive preset.
+  expect_same(gain("e"), GainLaw::adapted(all(4.0), all(0.05), all(0.0)), "e");
+  expect_same(s.find("f")->parameters.observer.gamma2, GainLaw::fixed(all(2.0)), "f");
+}
+
+TEST(ParseScenario, LoadScenarioReadsAFile) {
+  const std::string path = write_temp("scenario_load.yaml", "nominal_scale: 0.9\n");
+  const Scenario s = load_scenario(path, {"thrusters.saturate=false"});
+  EXPECT_EQ(s.loop.nominal_scale, 0.9);
+  EXPECT_FALSE(s.loop.thrusters.saturate);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Overrides.
+
+TEST(Override, Scalar) {
+  const Scenario s = default_scenario_with({"simulation.duration=5", "simulation.settling_time=1"});
+  EXPECT_EQ(s.simulation.duration, 5.0);
+  EXPECT_EQ(s.simulation.settling_time, 1.0);
+  EXPECT_EQ(s.simulation.step, 0.0002);
+}
+
+TEST(Override, FractionAndBool) {
+  const Scenario s =
+      default_scenario_with({"controllers.ntsmc.law.alpha=7/5", "thrusters.saturate=false"});
+  EXPECT_EQ(s.find("ntsmc")->parameters.law.alpha, all(7.0 / 5.0));
+  EXPECT_FALSE(s.loop.thrusters.saturate);
+  ASSERT_EQ(s.controllers.size(), 3u);
+}
+
+TEST(Override, GainFromAdaptiveToFixed) {
+  const Scenario s = default_scenario_with({"controllers.antsmc.observer.gamma2=3",
+                                            "controllers.antsmc.law.gain={adaptive: false, "
+                                            "value: [1, 2, 3, 4]}"});
+  const ControllerParameters& a = s.find("antsmc")->parameters;
+  expect_same(a.observer.gamma2, GainLaw::fixed(all(3.0)), "gamma2");
+  expect_same(a.law.gain, GainLaw::fixed(v4(1, 2, 3, 4)), "gain");
+}
+
+TEST(Override, KeyInsideAnAdaptiveGain) {
+  const Scenario s = default_scenario_with({"controllers.antsmc.law.gain.rate=4"});
+  expect_same(s.find("antsmc")->parameters.law.gain,
+              GainLaw::adapted(all(4.0), all(0.05), all(0.0)), "gain");
+}
+
+TEST(Override, AddsAControllerFromAPreset) {
+  const Scenario s = default_scenario_with({"controllers.foo.preset=smc"});
+  ASSERT_EQ(s.controllers.size(), 4u);
+  EXPECT_EQ(s.controllers[3].name, "foo");
+  expect_same(s.controllers[3].parameters, smc_preset(), "foo");
+}
+
+TEST(Override, ListValue) {
+  const Scenario s = default_scenario_with({"reference.amplitude=[0.1,0,0,0]"});
+  EXPECT_EQ(s.loop.reference.amplitude, v4(0.1, 0, 0, 0));
+}
+
+TEST(Override, AppliedInOrder) {
+  const Scenario s = default_scenario_with({"nominal_scale=0.5", "nominal_scale=0.7"});
+  EXPECT_EQ(s.loop.nominal_scale, 0.7);
+}
+
+TEST(Override, ReplacesTheControllersMap) {
+  const Scenario s = default_scenario_with({"controllers={smc: {law: {boundary_layer: 0.02}}}"});
+  ASSERT_EQ(s.controllers.size(), 1u);
+  EXPECT_EQ(s.controllers[0].parameters.law.boundary_layer, all(0.02));
+}
+
+TEST(Override, OnAFileWithoutControllersEditsTheDefaultSet) {
+  const Scenario s = parse_scenario("vehicle: {mass: 6}\n", "x", {"controllers.antsmc.law.k1=2"});
+  ASSERT_EQ(s.controllers.size(), 3u);
+  EXPECT_EQ(s.find("antsmc")->parameters.law.k1, all(2.0));
+  expect_same(s.find("smc")->parameters, smc_preset(), "smc");
+}
+
+TEST(Override, OnAFileWithControllersEditsThoseOnly) {
+  const Scenario s =
+      parse_scenario("controllers: {smc: {}}\n", "x", {"controllers.mine.preset=antsmc"});
+  ASSERT_EQ(s.controllers.size(), 2u);
+  EXPECT_EQ(s.controllers[0].name, "smc");
+  EXPECT_EQ(s.controllers[1].name, "mine");
+}
+
+TEST(Override, CreatesAMissingSection) {
+  const Scenario s = parse_scenario("", "x", {"disturbance.phase=[0, 1, 2, 3]"});
+  EXPECT_EQ(s.loop.disturbance.phase, v4(0, 1, 2, 3));
+  EXPECT_EQ(s.loop.disturbance.amplitude, all(0.1));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Round trips: to_yaml writes every key, and reads back to the same doubles bit for bit.
+
+TEST(RoundTrip, DefaultScenario) {
+  const std::string text = to_yaml(default_scenario());
+  EXPECT_EQ(text.rfind("# Resolved rovsmc scenario", 0), 0u) << text;
+  EXPECT_EQ(text.find("preset"), std::string::npos);
+  expect_identical(parse_scenario(text, "resolved.yaml"), default_scenario());
+}
+
+TEST(RoundTrip, NonRoundNumbersAndPerDofLists) {
+  Scenario s = default_scenario();
+  s.simulation.step = 1.0 / 3.0 * 1e-3;
+  s.simulation.duration = 30000 * s.simulation.step;
+  s.simulation.log_interval = 3 * s.simulation.step;
+  s.simulation.settling_time = 0.1 + 0.2;
+  s.simulation.divergence_limit = 1e300;
+  s.loop.plant.mass = 5.1 + 0.1 + 0.2;
+  s.loop.plant.added_mass.heave = -6.4 / 3.0;
+  s.loop.plant.quadratic_damping.yaw = -0.0;
+  s.loop.nominal_scale = 0.1 + 0.7;
+  s.loop.thrusters.saturate = false;
+  s.loop.thrusters.angle_deg = 100.0 / 3.0;
+  s.loop.reference.amplitude = v4(0.1 + 0.2, 1.0 / 3.0, -0.0, 1e-7);
+  s.loop.disturbance.phase = v4(3.141592653589793, 0, 0, 2.718281828459045);
+  s.initial.eta = v4(-0.0, 0.0, -0.0, 0.0);
+  s.initial.nu_hat = v4(-0.2, -0.2, -0.2, 1e-310);  // a subnormal
+  ControllerParameters c = antsmc_preset();
+  c.observer.gamma1 = v4(8, 8.5, 9, 1e5);
+  c.observer.gamma2 = GainLaw::adapted(v4(9, 1, 2, 3), all(0.05 + 0.01), v4(0, 0.1, 0, 0));
+  c.observer.filter_time_constant = 0.1 + 0.2;
+  c.law.alpha = v4(1.0, 1.1, 9.0 / 7.0, 1.9999999999999998);
+  c.law.phi = v4(3.0 / 7.0, 0.1, 0.5, 0.9999999999999999);
+  c.law.boundary_layer = v4(0.02, 0, 0, 0.0300000001);
+  c.law.gain = GainLaw::fixed(v4(3, 0, 1.0 / 3.0, 2));
+  s.controllers.push_back({"per-dof_1", c});
+
+  const std::string text = to_yaml(s);
+  const Scenario back = parse_scenario(text, "resolved.yaml");
+  expect_identical(back, s);
+  EXPECT_EQ(to_yaml(back), text);
+}
+
+TEST(RoundTrip, NamesThatPlainYamlWouldReadDifferently) {
+  Scenario s = default_scenario();
+  s.controllers = {{"-lead", smc_preset()}, {"null", ntsmc_preset()}, {"123", antsmc_preset()}};
+  expect_identical(parse_scenario(to_yaml(s), "resolved.yaml"), s);
+}
+
+// Random valid scenarios with a fixed seed: every field survives the text, bit for bit.
+TEST(RoundTrip, RandomScenarios) {
+  std::mt19937_64 rng(20240611);
+  const auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const auto coin = [&] { return std::uniform_int_distribution<int>(0, 1)(rng) == 1; };
+  const auto vec = [&](double lo, double hi) {
+    return coin() ? all(uniform(lo, hi))
+                  : v4(uniform(lo, hi), uniform(lo, hi), uniform(lo, hi), uniform(lo, hi));
+  };
+  const auto gain = [&] {
+    return coin() ? GainLaw::fixed(vec(0, 10))
+                  : GainLaw::adapted(vec(0.1, 20), vec(0.001, 1), vec(0, 5));
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    Scenario s = default_scenario();
+    SimulationSettings& sim = s.simulation;
+    sim.step = uniform(1e-4, 1e-3);
+    sim.duration = std::uniform_int_distribution<int>(100, 100000)(rng) * sim.step;
+    sim.log_interval = std::uniform_int_distribution<int>(1, 50)(rng) * sim.step;
+    if (sim.log_interval > sim.duration) sim.log_interval = sim.step;
+    sim.settling_time = uniform(0, sim.duration * 0.99);
+    sim.convergence_band = uniform(1e-4, 1);
+    sim.observer_convergence_band = uniform(1e-6, 1);
+    sim.divergence_limit = uniform(1, 1e12);
+    VehicleParameters& v = s.loop.plant;
+    v.mass = uniform(1, 10);
+    v.weight = uniform(1, 100);
+    v.buoyancy = uniform(1, 100);
+    v.inertia_z = uniform(0.1, 2);
+    v.added_mass = {uniform(-5, 0.5), uniform(-5, 0.5), uniform(-5, 0.5), uniform(-2, 0.05)};
+    v.linear_damping = {uniform(-20, 0), uniform(-20, 0), uniform(-20, 0), uniform(-20, 0)};
+    v.quadratic_damping = {uniform(-5, 0), uniform(-5, 0), uniform(-5, 0), uniform(-5, 0)};
+    ThrusterParameters& t = s.loop.thrusters;
+    t.angle_deg = uniform(1, 89);
+    t.lever_arm = uniform(0.01, 1);
+    t.max_forward = uniform(0.1, 10);
+    t.max_backward = uniform(-10, -0.1);
+    t.time_constant = uniform(0.01, 1);
+    t.saturate = coin();
+    s.loop.nominal_scale = uniform(0.5, 1.5);
+    for (SineParameters* sine : {&s.loop.reference, &s.loop.disturbance}) {
+      sine->amplitude = vec(-1, 1);
+      sine->frequency_hz = vec(0, 1);
+      sine->phase = vec(-3.2, 3.2);
+      sine->offset = vec(-1, 1);
+    }
+    s.initial = {vec(-1, 1), vec(-1, 1), vec(-1, 1), vec(-1, 1)};
+    s.controllers.clear();
+    const int n = std::uniform_int_distribution<int>(1, 4)(rng);
+    for (int i = 0; i < n; ++i) {
+      ControllerParameters c;
+      c.observer.gamma1 = vec(0.1, 20);
+      c.observer.gamma2 = gain();
+      c.observer.filter_time_constant = uniform(1e-3, 1e-2);
+      for (int d = 0; d < kDof; ++d) c.law.alpha[d] = coin() ? 1.0 : uniform(1.0001, 1.9999);
+      c.law.beta = vec(0.1, 5);
+      c.law.k1 = vec(0, 5);
+      c.law.k2 = vec(0, 5);
+      c.law.phi = vec(0.01, 0.99);
+      c.law.boundary_layer = vec(0, 0.1);
+      c.law.gain = gain();
+      s.controllers.push_back({"c" + std::to_string(i), c});
+    }
+    const std::string text = to_yaml(s);
+    Scenario back;
+    ASSERT_NO_THROW(back = parse_scenario(text, "random.yaml")) << text;
+    expect_identical(back, s);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors: each names the key path and where the value came from.
+
+TEST(ScenarioErrors, YamlSyntax) {
+  const std::string path = write_temp("scenario_syntax.yaml", "simulation:\n  duration: [5\n");
+  const std::string e = error_of([&] { load_scenario(path); });
+  EXPECT_TRUE(contains(e, path + ":3:")) << "line of the syntax error";
+  EXPECT_TRUE(contains(e, "invalid YAML at line 3, column"));
+}
+
+TEST(ScenarioErrors, UnknownKeySuggestsTheClosest) {
+  const std::string path = write_temp("scenario_typo.yaml", "vehicle:\n  mas: 5\n");
+  EXPECT_EQ(error_of([&] { load_scenario(path); }),
+            path + ":2:3: vehicle.mas: unknown key; did you mean 'mass'?");
+  EXPECT_TRUE(contains(parse_error("simulaton: {}\n"), "did you mean 'simulation'?"));
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc:\n    law: {alpah: 1}\n"),
+                       "x.yaml:3:11: controllers.antsmc.law.alpah: unknown key; did you mean "
+                       "'alpha'?"));
+}
+
+TEST(ScenarioErrors, UnknownKeyListsTheAllowedKeys) {
+  const std::string e = parse_error("thrusters:\n  propellers: 5\n");
+  EXPECT_TRUE(contains(e, "x.yaml:2:3: thrusters.propellers: unknown key; allowed: angle_deg, "));
+  EXPECT_TRUE(contains(e, "saturate"));
+}
+
+TEST(ScenarioErrors, WrongType) {
+  EXPECT_EQ(parse_error("simulation:\n  duration: {a: 1}\n"),
+            "x.yaml:2:13: simulation.duration: expected a number, found a map");
+  EXPECT_TRUE(contains(parse_error("simulation:\n  step: abc\n"),
+                       "x.yaml:2:9: simulation.step: expected a number (or a fraction such as "
+                       "9/7), found 'abc'"));
+  EXPECT_TRUE(contains(parse_error("simulation:\n  step:\n"),
+                       "x.yaml:2:3: simulation.step: expected a number, found nothing"));
+  EXPECT_TRUE(contains(parse_error("thrusters:\n  saturate: yes\n"),
+                       "x.yaml:2:13: thrusters.saturate: expected true or false, found 'yes'"));
+  EXPECT_TRUE(
+      contains(parse_error("vehicle: 5\n"), "x.yaml:1:10: vehicle: expected a map, found '5'"));
+  EXPECT_TRUE(contains(parse_error("- 1\n- 2\n"), "expected a map of sections"));
+  EXPECT_TRUE(contains(parse_error("controllers: {antsmc: {law: {gain: [1, [2], 3, 4]}}}\n"),
+                       "controllers.antsmc.law.gain[1]: expected a number, found a list"));
+}
+
+TEST(ScenarioErrors, ListOfWrongLength) {
+  EXPECT_EQ(parse_error("reference:\n  amplitude: [0.1, 0, 0]\n"),
+            "x.yaml:2:14: reference.amplitude: expected a number or a list of 4 numbers (one per "
+            "DOF), found a list of 3 values");
+  EXPECT_TRUE(contains(parse_error("initial: {eta: [1, 2, 3, 4, 5]}\n"),
+                       "x.yaml:1:16: initial.eta: expected a number or a list of 4"));
+}
+
+TEST(ScenarioErrors, AlphaOutOfRange) {
+  const std::string path =
+      write_temp("scenario_alpha.yaml", "controllers:\n  antsmc:\n    law:\n      alpha: 2.5\n");
+  EXPECT_EQ(error_of([&] { load_scenario(path); }),
+            path +
+                ":4:14: controllers.antsmc.law.alpha: 2.5 is out of range; allowed: 1 (SMC) "
+                "or 1 < alpha < 2 (a terminal surface needs alpha inside (1, 2))");
+  // Per DOF, with the element named and a fraction shown with its value.
+  EXPECT_EQ(parse_error("controllers: {smc: {law: {alpha: [1, 1, 9/4, 1]}}}\n"),
+            "x.yaml:1:41: controllers.smc.law.alpha[2]: 9/4 = 2.25 is out of range; allowed: 1 "
+            "(SMC) or 1 < alpha < 2 (a terminal surface needs alpha inside (1, 2))");
+  EXPECT_TRUE(contains(parse_error("controllers: {smc: {law: {alpha: 0.9}}}\n"),
+                       "controllers.smc.law.alpha: 0.9 is out of range"));
+}
+
+TEST(ScenarioErrors, StepLongerThanDuration) {
+  EXPECT_EQ(parse_error("simulation:\n  duration: 1\n  step: 2\n"),
+            "x.yaml:3:9: simulation.step: 2 is longer than simulation.duration = 1; allowed: 0 < "
+            "step <= duration");
+}
+
+TEST(ScenarioErrors, NotAMultipleOfTheStep) {
+  EXPECT_EQ(parse_error("simulation:\n  log_interval: 0.0005\n"),
+            "x.yaml:2:17: simulation.log_interval: 0.0005 is not an integer multiple of "
+            "simulation.step = 0.0002 (2.5 steps); allowed: an integer multiple of step (relative "
+            "tolerance 1e-9), e.g. 0.0004 or 0.0006");
+  EXPECT_TRUE(contains(parse_error("simulation:\n  duration: 50.0001\n"),
+                       "x.yaml:2:13: simulation.duration: 50.0001 is not an integer multiple of "
+                       "simulation.step"));
+  EXPECT_TRUE(contains(parse_error("simulation:\n  duration: 50.0001\n"), "e.g. 50 or 50.0002"));
+  // Within the relative tolerance is a multiple.
+  EXPECT_NO_THROW(parse_scenario("simulation: {duration: 50.00000000001}\n", "x"));
+}
+
+TEST(ScenarioErrors, RelationsBetweenSimulationSettings) {
+  EXPECT_TRUE(contains(parse_error("simulation:\n  log_interval: 0.0001\n"),
+                       "x.yaml:2:17: simulation.log_interval: 0.0001 is shorter than "
+                       "simulation.step = 0.0002"));
+  EXPECT_TRUE(contains(parse_error("simulation:\n  log_interval: 60\n"),
+                       "x.yaml:2:17: simulation.log_interval: 60 is longer than"));
+  EXPECT_TRUE(contains(parse_error("simulation:\n  settling_time: 50\n"),
+                       "x.yaml:2:18: simulation.settling_time: 50 is not before the end"));
+  // The default settling time is located at the override that made it invalid.
+  EXPECT_TRUE(contains(override_error({"simulation.duration=5"}),
+                       "--set simulation.duration=5: simulation.settling_time: 10 is not before"));
+}
+
+TEST(ScenarioErrors, NonPositiveValues) {
+  const struct {
+    const char* yaml;
+    const char* expected;
+  } cases[] = {
+      {"simulation:\n  step: 0\n",
+       "x.yaml:2:9: simulation.step: 0 is out of range; allowed: step > 0"},
+      {"simulation:\n  duration: -1\n", "x.yaml:2:13: simulation.duration: -1 is out of range"},
+      {"simulation:\n  convergence_band: 0\n", "x.yaml:2:21: simulation.convergence_band: 0"},
+      {"vehicle:\n  mass: 0\n", "x.yaml:2:9: vehicle.mass: 0 is out of range; allowed: mass > 0"},
+      {"thrusters:\n  time_constant: 0\n",
+       "x.yaml:2:18: thrusters.time_constant: 0 is out of range; allowed: time_constant > 0"},
+      {"thrusters:\n  max_backward: 1\n",
+       "thrusters.max_backward: 1 is out of range; allowed: "
+       "max_backward < 0"},
+      {"thrusters:\n  angle_deg: 90\n", "allowed: 0 < angle_deg < 90"},
+      {"nominal_scale: 0\n",
+       "x.yaml:1:16: nominal_scale: 0 is out of range; allowed: "
+       "nominal_scale > 0"},
+      {"reference: {frequency_hz: -1}\n", "reference.frequency_hz: -1 is out of range"},
+      {"controllers:\n  antsmc:\n    observer:\n      gamma1: 0\n",
+       "x.yaml:4:15: controllers.antsmc.observer.gamma1: 0 is out of range; allowed: gamma1 > 0"},
+      {"controllers:\n  antsmc:\n    observer:\n      filter_time_constant: 0\n",
+       "x.yaml:4:29: controllers.antsmc.observer.filter_time_constant: 0 is out of range"},
+      {"controllers:\n  ntsmc:\n    law:\n      gain: -3\n",
+       "x.yaml:4:13: controllers.ntsmc.law.gain: -3 is out of range; allowed: gain >= 0"},
+      {"controllers:\n  antsmc:\n    law:\n      gain: {rate: 0}\n",
+       "x.yaml:4:20: controllers.antsmc.law.gain.rate: 0 is out of range; allowed: rate > 0"},
+      {"controllers:\n  antsmc:\n    observer:\n      gamma2: {leakage: -1}\n",
+       "controllers.antsmc.observer.gamma2.leakage: -1 is out of range; allowed: leakage > 0"},
+      {"controllers:\n  antsmc:\n    law:\n      beta: 0\n", "controllers.antsmc.law.beta: 0"},
+      {"controllers:\n  antsmc:\n    law:\n      k1: -1\n", "allowed: k1 >= 0"},
+      {"controllers:\n  antsmc:\n    law:\n      phi: 1\n", "allowed: 0 < phi < 1"},
+      {"controllers:\n  antsmc:\n    law:\n      boundary_layer: -0.1\n",
+       "allowed: boundary_layer >= 0"},
+      {"vehicle:\n  quadratic_damping: {N_rr: 1.3}\n",
+       "x.yaml:2:29: vehicle.quadratic_damping.N_rr: 1.3 is out of range; allowed: N_rr <= 0 "
+       "(D(nu)"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.yaml);
+    EXPECT_TRUE(contains(parse_error(c.yaml), c.expected));
+  }
+}
+
+TEST(ScenarioErrors, TimeConstantsShorterThanTheStep) {
+  EXPECT_TRUE(contains(
+      parse_error("controllers:\n  smc:\n    observer: {filter_time_constant: 0.0001}\n"),
+      "x.yaml:3:38: controllers.smc.observer.filter_time_constant: 0.0001 is shorter than "
+      "simulation.step = 0.0002; allowed: filter_time_constant >= step (the equivalent-injection "
+      "filter must be resolved by the integrator)"));
+  // The default filter time constant is located at the step that made it too short.
+  EXPECT_TRUE(contains(parse_error("simulation:\n  step: 0.01\n  log_interval: 0.01\n"),
+                       "x.yaml:2:9: controllers.antsmc.observer.filter_time_constant: 0.005 is "
+                       "shorter than simulation.step = 0.01"));
+}
+
+TEST(ScenarioErrors, InertiaMustBePositive) {
+  EXPECT_TRUE(contains(parse_error("vehicle:\n  added_mass: {X_udot: 6}\n"),
+                       "x.yaml:2:24: vehicle.added_mass.X_udot: 6 makes the inertia m - X_udot "
+                       "= -0.9 non-positive; allowed: X_udot < mass"));
+}
+
+TEST(ScenarioErrors, NonFiniteNumbers) {
+  for (const char* bad : {".nan", ".inf", "-.inf", ".NaN", "inf", "nan", "1e999", "1/0"}) {
+    SCOPED_TRACE(bad);
+    const std::string e =
+        parse_error(std::string("simulation:\n  divergence_limit: ") + bad + "\n");
+    EXPECT_TRUE(contains(e, "x.yaml:2:21: simulation.divergence_limit: '"));
+    EXPECT_TRUE(contains(e, "allowed:"));
+  }
+  EXPECT_TRUE(contains(parse_error("simulation: {divergence_limit: 1/0}\n"), "divides by zero"));
+  EXPECT_TRUE(
+      contains(parse_error("simulation: {divergence_limit: 1/2/3}\n"), "expected a number"));
+}
+
+TEST(ScenarioErrors, UnknownControllerWithoutPreset) {
+  const std::string path =
+      write_temp("scenario_nopreset.yaml", "controllers:\n  mine:\n    law: {k1: 2}\n");
+  const std::string e = error_of([&] { load_scenario(path); });
+  EXPECT_TRUE(contains(e, path + ":2:3: controllers.mine: 'mine' is not a preset name and has no "
+                                 "'preset' key"));
+  EXPECT_TRUE(contains(e, "antsmc, ntsmc or smc"));
+  EXPECT_EQ(parse_error("controllers: {mine: {preset: ntmsc}}\n"),
+            "x.yaml:1:30: controllers.mine.preset: unknown preset 'ntmsc' (did you mean "
+            "'ntsmc'?); allowed: antsmc, ntsmc, smc");
+}
+
+TEST(ScenarioErrors, ControllerNamesAndSet) {
+  EXPECT_TRUE(contains(parse_error("controllers: {a.b: {preset: smc}}\n"),
+                       "x.yaml:1:15: controllers.a.b: 'a.b' is not a valid controller name"));
+  EXPECT_TRUE(
+      contains(parse_error("controllers: {}\n"), "x.yaml:1:14: controllers: no controller given"));
+  EXPECT_TRUE(contains(parse_error("controllers:\n"), "controllers: no controller given"));
+}
+
+TEST(ScenarioErrors, GainMapConflicts) {
+  EXPECT_TRUE(contains(parse_error("controllers: {antsmc: {law: {gain: {value: 3}}}}\n"),
+                       "controllers.antsmc.law.gain.value: 'value' is for a fixed gain"));
+  EXPECT_TRUE(
+      contains(parse_error("controllers: {ntsmc: {law: {gain: {adaptive: false, value: 1, "
+                           "initial: 2}}}}\n"),
+               "controllers.ntsmc.law.gain.value: a fixed gain takes 'value' or 'initial'"));
+  EXPECT_TRUE(contains(parse_error("controllers: {ntsmc: {law: {gain: {adaptive: true}}}}\n"),
+                       "controllers.ntsmc.law.gain: missing key 'rate'"));
+}
+
+TEST(ScenarioErrors, DuplicateKeyAndSeveralDocuments) {
+  EXPECT_EQ(parse_error("vehicle:\n  mass: 5\n  mass: 6\n"),
+            "x.yaml:3:3: vehicle.mass: duplicate key (first given at line 2)");
+  EXPECT_TRUE(contains(parse_error("a: 1\n---\nb: 2\n"), "one YAML document"));
+}
+
+TEST(ScenarioErrors, OverrideNamedInsteadOfALine) {
+  EXPECT_TRUE(contains(override_error({"controllers.antsmc.law.alpha=2.5"}),
+                       "--set controllers.antsmc.law.alpha=2.5: controllers.antsmc.law.alpha: 2.5 "
+                       "is out of range; allowed: 1 (SMC) or 1 < alpha < 2"));
+  EXPECT_EQ(override_error({"vehicle.mas=5"}),
+            "--set vehicle.mas=5: vehicle.mas: unknown key; did you mean 'mass'?");
+  // The same on top of a file.
+  EXPECT_TRUE(contains(parse_error("vehicle: {mass: 5}\n", {"vehicle.mass=-1"}),
+                       "--set vehicle.mass=-1: vehicle.mass: -1 is out of range"));
+  EXPECT_TRUE(contains(override_error({"controllers.foo.law.k1=1"}),
+                       "--set controllers.foo.law.k1=1: controllers.foo: 'foo' is not a preset"));
+}
+
+TEST(ScenarioErrors, BadOverrideSyntax) {
+  EXPECT_EQ(override_error({"simulation.duration"}),
+            "--set simulation.duration: expected KEY.PATH=VALUE, e.g. simulation.duration=5");
+  EXPECT_TRUE(contains(override_error({"=5"}), "--set =5: empty key"));
+  EXPECT_TRUE(contains(override_error({"simulation..duration=5"}),
+                       "--set simulation..duration=5: empty name in key path"));
+  EXPECT_TRUE(contains(override_error({"simulation.duration.x=1"}),
+                       "--set simulation.duration.x=1: cannot set simulation.duration.x: "
+                       "simulation.duration is '50', not a map"));
+  EXPECT_TRUE(contains(override_error({"controllers.ntsmc.law.gain.rate=5"}),
+                       "controllers.ntsmc.law.gain is '3', not a map"));
+  EXPECT_TRUE(contains(override_error({"reference.amplitude=[0.1, 0"}),
+                       "--set reference.amplitude=[0.1, 0: invalid YAML value"));
+  EXPECT_TRUE(contains(override_error({"simulation.duration="}),
+                       "--set simulation.duration=: simulation.duration: expected a number"));
+}
+
+TEST(ScenarioErrors, DidYouMeanForOtherNames) {
+  const std::vector<std::string> names = {"antsmc", "ntsmc", "smc"};
+  EXPECT_EQ(did_you_mean("antsmx", names), "; did you mean 'antsmc'?");
+  EXPECT_EQ(did_you_mean("SMC", names), "; did you mean 'smc'?");
+  EXPECT_EQ(did_you_mean("pid", names), "; allowed: antsmc, ntsmc, smc");
+  EXPECT_EQ(did_you_mean("pid", {}), "");
+}
+
+TEST(ScenarioErrors, MissingFile) {
+  const std::string path = testing::TempDir() + "no_such_scenario.yaml";
+  EXPECT_EQ(error_of([&] { load_scenario(path); }),
+            "cannot read scenario '" + path + "': No such file or directory");
+}
+
+}  // namespace
+}  // namespace rovsmc
