@@ -6,6 +6,9 @@ option(ROVSMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ROVSMC_BUILD_APPS "Build the rovsmc command-line tool" ON)
 option(ROVSMC_NATIVE "Tune for this machine's CPU (-march=native); off for portable packages" ON)
 option(ROVSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+set(ROVSMC_WITH_MPI AUTO CACHE STRING
+  "MPI mode of `rovsmc study` (Open MPI): AUTO (if found), ON (required) or OFF")
+set_property(CACHE ROVSMC_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -31,6 +34,7 @@ add_library(rovsmc
   src/scenario.cpp
   src/signals.cpp
   src/simulation.cpp
+  src/study.cpp
   src/thrusters.cpp
   src/vehicle.cpp
 )
@@ -46,6 +50,8 @@ set_target_properties(rovsmc PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME
 add_library(rovsmc_build_options INTERFACE)
 target_compile_options(rovsmc_build_options INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  # GCC 12's -Wrestrict misfires on libstdc++'s own std::string operator+ (GCC PR 105329).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   $<$<BOOL:${ROVSMC_WARNINGS_AS_ERRORS}>:-Werror>)
 target_link_libraries(rovsmc PRIVATE $<BUILD_INTERFACE:rovsmc_build_options>)
 # -march=native changes the alignment Eigen requires of fixed-size types (AVX: 32 bytes), which
@@ -59,10 +65,28 @@ endif()
 # Command-line tool
 if(ROVSMC_BUILD_APPS)
   find_package(CLI11 REQUIRED)
-  add_executable(rovsmc_cli app/main.cpp app/commands.cpp)
+  add_executable(rovsmc_cli app/main.cpp app/commands.cpp app/figures.cpp app/study_command.cpp)
   set_target_properties(rovsmc_cli PROPERTIES OUTPUT_NAME rovsmc)
-  target_link_libraries(rovsmc_cli PRIVATE rovsmc::rovsmc CLI11::CLI11 rovsmc_build_options)
-  target_compile_definitions(rovsmc_cli PRIVATE ROVSMC_VERSION="${PROJECT_VERSION}")
+  find_package(Threads REQUIRED)
+  target_link_libraries(rovsmc_cli PRIVATE rovsmc::rovsmc CLI11::CLI11 Threads::Threads
+    rovsmc_build_options)
+  target_compile_definitions(rovsmc_cli PRIVATE ROVSMC_VERSION="${PROJECT_VERSION}"
+    ROVSMC_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/python/rovsmc_plot.py"
+    ROVSMC_SOURCE_STUDY_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/python/rovsmc_study_plot.py")
+  # MPI only for the CLI (rovsmc study under mpirun); the library never links it.
+  set(ROVSMC_HAVE_MPI OFF)
+  if(ROVSMC_WITH_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+    set(ROVSMC_HAVE_MPI ON)
+  elseif(ROVSMC_WITH_MPI STREQUAL "AUTO")
+    find_package(MPI QUIET COMPONENTS CXX)
+    set(ROVSMC_HAVE_MPI ${MPI_CXX_FOUND})
+  endif()
+  if(ROVSMC_HAVE_MPI)
+    target_link_libraries(rovsmc_cli PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(rovsmc_cli PRIVATE ROVSMC_HAVE_MPI=1)
+  endif()
+  message(STATUS "rovsmc study: MPI mode ${ROVSMC_HAVE_MPI}")
   install(TARGETS rovsmc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
@@ -74,6 +98,7 @@ install(TARGETS rovsmc EXPORT rovsmcTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/rovsmc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES scenarios/paper.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc/scenarios)
+install(PROGRAMS python/rovsmc_plot.py python/rovsmc_study_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc)
 install(EXPORT rovsmcTargets NAMESPACE rovsmc:: FILE rovsmcTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rovsmc)
 configure_package_config_file(cmake/rovsmcConfig.cmake.in
@@ -90,3 +115,4 @@ if(ROVSMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+

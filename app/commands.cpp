@@ -1,10 +1,14 @@
 #include "commands.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "figures.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/metrics_json.hpp"
 #include "rovsmc/output_file.hpp"
@@ -15,9 +19,9 @@ namespace rovsmc::cli {
 
 namespace {
 
-void error(const std::string& message) {
-  std::cerr << "rovsmc: error: " << message << '\n';
-}
+namespace fs = std::filesystem;
+
+void error(const std::string& message) { std::cerr << "rovsmc: error: " << message << '\n'; }
 
 Scenario load(const ScenarioSource& source) {
   return source.file.empty() ? default_scenario_with(source.overrides)
@@ -51,6 +55,97 @@ std::vector<const NamedController*> select(const Scenario& scenario,
   return out;
 }
 
+// Forwards log rows to the CSV and, on a terminal, shows which run is going and how far.
+class ProgressLog final : public LogSink {
+ public:
+  ProgressLog(CsvLog& csv, std::string label, double duration, bool show)
+      : csv_(csv), label_(std::move(label)), duration_(duration), show_(show) {}
+  void write(const LogRow& row) override {
+    csv_.write(row);
+    if (!show_) return;
+    const int percent = static_cast<int>(100.0 * row.t / duration_);
+    if (percent != last_percent_) {
+      last_percent_ = percent;
+      std::fprintf(stderr, "\r%s %3d%%  t = %.1f / %.1f s", label_.c_str(), percent, row.t,
+                   duration_);
+      std::fflush(stderr);
+    }
+  }
+  void done() const {
+    if (show_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  CsvLog& csv_;
+  std::string label_;
+  double duration_;
+  bool show_;
+  int last_percent_ = -1;
+};
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+// Simulates one controller, streaming its CSV to `csv_path`. On a numerical failure the rows
+// so far are kept as NAME.partial.csv and the failure is reported.
+RunRecord run_one(const Scenario& scenario, const std::string& name,
+                  const ControllerParameters& controller, const std::string& csv_path,
+                  const std::string& progress_label, bool quiet) {
+  ClosedLoopParameters parameters = scenario.loop;
+  parameters.controller = controller;
+  const ClosedLoop loop(parameters);
+  const auto start = std::chrono::steady_clock::now();
+  CsvLog csv(csv_path);
+  ProgressLog log(csv, progress_label, scenario.simulation.duration,
+                  !quiet && stderr_is_terminal());
+  SimulationResult result = simulate(loop, scenario.initial, scenario.simulation, &log);
+  log.done();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (result.ok) {
+    csv.commit();
+    if (!quiet) std::printf("%s: wrote %s (%.2f s)\n", name.c_str(), csv_path.c_str(), seconds);
+  } else {
+    const std::string partial = csv.commit_partial();
+    error("controller '" + name + "' failed numerically at t = " +
+          format_double(result.fault.time) + " s: " + state_name(result.fault.state_index) +
+          " = " + format_double(result.fault.value) +
+          " (non-finite or beyond simulation.divergence_limit = " +
+          format_double(scenario.simulation.divergence_limit) + "); rows up to then in " +
+          partial);
+  }
+  return {name, std::move(result)};
+}
+
+bool make_directory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) error("cannot create output directory '" + dir.string() + "': " + ec.message());
+  return !ec;
+}
+
+bool all_ok(const std::vector<RunRecord>& records) {
+  for (const RunRecord& r : records) {
+    if (!r.result.ok) return false;
+  }
+  return true;
+}
+
+int figures(const std::string& dir, bool figures_only, bool quiet) {
+  std::vector<std::string> args{dir};
+  if (figures_only) args.emplace_back("--figures-only");
+  if (quiet) args.emplace_back("--quiet");
+  // The script reports its own errors; its status 2 is bad input (a missing or malformed
+  // file, or numpy/matplotlib missing), anything else an output failure.
+  std::string why;
+  const int status = run_plot_script(args, why);
+  if (status == 0) return kExitOk;
+  if (!why.empty()) {
+    error("cannot draw the figures: " + why +
+          "; the figures need Debian's python3 with python3-matplotlib (scripts/install-deps)");
+  }
+  return status == 2 ? kExitBadInput : kExitOutputError;
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
@@ -63,55 +158,91 @@ int run_command(const RunOptions& options) {
     error(e.what());
     return kExitBadInput;
   }
-
-  const std::filesystem::path dir(options.out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    error("cannot create output directory '" + dir.string() + "': " + ec.message());
-    return kExitOutputError;
-  }
+  const fs::path dir(options.out_dir);
+  if (!make_directory(dir)) return kExitOutputError;
 
   std::vector<RunRecord> records;
-  int status = kExitOk;
   try {
-    for (const NamedController* controller : controllers) {
-      ClosedLoopParameters parameters = scenario.loop;
-      parameters.controller = controller->parameters;
-      const ClosedLoop loop(parameters);
-      const std::string csv_path = (dir / (controller->name + ".csv")).string();
-      const auto start = std::chrono::steady_clock::now();
-      CsvLog log(csv_path);
-      SimulationResult result = simulate(loop, scenario.initial, scenario.simulation, &log);
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (result.ok) {
-        log.commit();
-        if (!options.quiet) {
-          std::printf("%s: wrote %s (%.2f s wall)\n", controller->name.c_str(), csv_path.c_str(),
-                      seconds);
-        }
-      } else {
-        const std::string partial = log.commit_partial();
-        error(
-            "controller '" + controller->name + "' failed numerically at t = " +
-            format_double(result.fault.time) + " s: " + state_name(result.fault.state_index) +
-            " = " + format_double(result.fault.value) + " (non-finite or beyond " +
-            "simulation.divergence_limit = " + format_double(scenario.simulation.divergence_limit) +
-            "); rows up to then in " + partial);
-        status = kExitNumericalFailure;
-      }
-      records.push_back({controller->name, std::move(result)});
+    for (std::size_t i = 0; i < controllers.size(); ++i) {
+      const NamedController& c = *controllers[i];
+      const std::string label = "[" + std::to_string(i + 1) + "/" +
+                                std::to_string(controllers.size()) + "] " + c.name;
+      records.push_back(run_one(scenario, c.name, c.parameters,
+                                (dir / (c.name + ".csv")).string(), label, options.quiet));
     }
     const std::string metrics_path = (dir / "metrics.json").string();
-    write_file_atomically(
-        metrics_path, metrics_json(records, scenario.simulation, source_name(options.scenario)));
+    write_file_atomically(metrics_path,
+                          metrics_json(records, scenario.simulation, source_name(options.scenario)));
     if (!options.quiet) std::printf("wrote %s\n", metrics_path.c_str());
   } catch (const OutputError& e) {
     error(e.what());
     return kExitOutputError;
   }
+  return all_ok(records) ? kExitOk : kExitNumericalFailure;
+}
+
+int paper_command(const PaperOptions& options) {
+  // The paper's six simulations (Section IV): ANTSMC, NTSMC and SMC with sgn switching, then
+  // each with the boundary layer of eq. (65).
+  Scenario scenario;
+  std::vector<const NamedController*> controllers;
+  try {
+    scenario = load(options.scenario);
+    controllers = select(scenario, {"antsmc", "ntsmc", "smc"});
+    if (!(options.boundary_layer > 0.0) || !std::isfinite(options.boundary_layer)) {
+      throw ScenarioError("--boundary-layer " + format_double(options.boundary_layer) +
+                          ": out of range; allowed: a finite Delta > 0 (eq. 65)");
+    }
+  } catch (const ScenarioError& e) {
+    error(std::string(e.what()) +
+          (options.scenario.file.empty() ? "" : " (rovsmc paper needs controllers named antsmc, "
+                                                "ntsmc and smc)"));
+    return kExitBadInput;
+  }
+  const fs::path dir(options.out_dir);
+  const fs::path data = dir / "data";
+  if (!make_directory(data)) return kExitOutputError;
+
+  std::vector<RunRecord> records;
+  try {
+    int index = 0;
+    for (const bool boundary_layer : {false, true}) {
+      for (const NamedController* c : controllers) {
+        ControllerParameters parameters = c->parameters;
+        std::string name = c->name;
+        if (boundary_layer) {
+          parameters.law.boundary_layer.setConstant(options.boundary_layer);
+          name += "_bl";
+        }
+        const std::string label = "[" + std::to_string(++index) + "/6] " + name;
+        records.push_back(run_one(scenario, name, parameters, (data / (name + ".csv")).string(),
+                                  label, options.quiet));
+      }
+    }
+    write_file_atomically((dir / "metrics.json").string(),
+                          metrics_json(records, scenario.simulation, source_name(options.scenario),
+                                       options.boundary_layer));
+  } catch (const OutputError& e) {
+    error(e.what());
+    return kExitOutputError;
+  }
+  if (!all_ok(records)) return kExitNumericalFailure;
+  const int status = figures(dir.string(), false, options.quiet);
+  if (status == kExitOk && !options.quiet) {
+    std::printf("wrote %s, %s and %s\n", (dir / "report.md").string().c_str(),
+                (dir / "figures").string().c_str(), (dir / "metrics.json").string().c_str());
+  }
   return status;
+}
+
+int plot_command(const PlotOptions& options) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::path(options.dir) / "data", ec)) {
+    error("'" + options.dir + "' has no data/ directory; run `rovsmc paper --out " + options.dir +
+          "` first");
+    return kExitBadInput;
+  }
+  return figures(options.dir, options.figures_only, options.quiet);
 }
 
 int scenario_command(const ScenarioSource& source) {

@@ -1,5 +1,6 @@
 // The rovsmc command-line tool's subcommands. Each returns the process exit status:
-// 0 success, 1 output error (cannot write), 2 bad input, 3 numerical failure of a run.
+// 0 success, 1 output error (cannot write, figure script failed), 2 bad input,
+// 3 numerical failure of a run.
 #pragma once
 
 #include <string>
@@ -25,7 +26,22 @@ struct RunOptions {
   bool quiet = false;
 };
 
+struct PaperOptions {
+  ScenarioSource scenario;
+  std::string out_dir = "results/paper";
+  double boundary_layer = 0.02;  ///< Delta of eq. (65) for the second set of runs
+  bool quiet = false;
+};
+
+struct PlotOptions {
+  std::string dir;
+  bool figures_only = false;
+  bool quiet = false;
+};
+
 int run_command(const RunOptions& options);
+int paper_command(const PaperOptions& options);
+int plot_command(const PlotOptions& options);
 int scenario_command(const ScenarioSource& source);
 int check_command(const ScenarioSource& source);
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "study_command.hpp"
 
 namespace {
 
@@ -35,6 +36,25 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "Output directory")->capture_default_str();
   run_cmd->add_flag("--quiet,-q", run.quiet, "Print nothing on success");
 
+  PaperOptions paper;
+  CLI::App* paper_cmd = app.add_subcommand(
+      "paper",
+      "Reproduce the paper: six runs (ANTSMC, NTSMC, SMC; sgn and boundary layer), "
+      "DIR/data/*.csv, DIR/metrics.json, DIR/figures/fig03..fig19 (PNG, SVG), DIR/report.md");
+  add_scenario_options(*paper_cmd, paper.scenario);
+  paper_cmd->add_option("--out", paper.out_dir, "Output directory")->capture_default_str();
+  paper_cmd->add_option("--boundary-layer", paper.boundary_layer,
+                        "Delta of eq. (65) for the second set of runs")
+      ->capture_default_str();
+  paper_cmd->add_flag("--quiet,-q", paper.quiet, "Print nothing on success");
+
+  PlotOptions plot;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot", "Redraw the figures and report.md of `rovsmc paper` from its CSVs, no simulation");
+  plot_cmd->add_option("DIR", plot.dir, "Output directory of `rovsmc paper`")->required();
+  plot_cmd->add_flag("--figures-only", plot.figures_only, "Do not rewrite report.md");
+  plot_cmd->add_flag("--quiet,-q", plot.quiet, "Print nothing on success");
+
   ScenarioSource show;
   CLI::App* scenario_cmd = app.add_subcommand(
       "scenario", "Print the resolved scenario as YAML (reads back with --scenario)");
@@ -45,15 +65,45 @@ int main(int argc, char** argv) {
   check_cmd->add_option("FILE", check.file, "Scenario YAML file")->required();
   check_cmd->add_option("--set", check.overrides, "Override one scenario key (repeatable)");
 
+  StudyOptions study;
+  CLI::App* study_cmd = app.add_subcommand(
+      "study",
+      "Robustness study (Monte Carlo, sweeps): run every sample for every controller; write "
+      "DIR/runs.csv, DIR/summary.json, DIR/summary.md, DIR/figures (docs/studies.md)");
+  study_cmd->add_option("FILE", study.file, "Study YAML file");
+  study_cmd->add_option("--samples", study.samples, "Override the study file's sample count");
+  study_cmd->add_option("--threads", study.threads, "Worker threads (default: every core)");
+  study_cmd->add_option("--out", study.out_dir, "Output directory")->capture_default_str();
+  study_cmd->add_option("--shard", study.shard,
+                        "Run only samples i with i mod N = I-1 and write a shard for "
+                        "`rovsmc study merge`, I/N");
+  study_cmd->add_flag("--no-plots", study.no_plots, "Do not draw DIR/figures");
+  study_cmd->add_flag("--quiet,-q", study.quiet, "Print nothing on success, no progress bar");
+  study_cmd->require_subcommand(0, 1);
+  StudyMergeOptions merge;
+  CLI::App* merge_cmd = study_cmd->add_subcommand(
+      "merge", "Merge the shards of `rovsmc study --shard I/N` into one study's outputs");
+  merge_cmd->add_option("DIR_OUT", merge.out_dir, "Output directory")->required();
+  merge_cmd->add_option("SHARD_DIR", merge.shard_dirs, "Shard output directories")->required();
+  merge_cmd->add_flag("--no-plots", merge.no_plots, "Do not draw DIR/figures");
+  merge_cmd->add_flag("--quiet,-q", merge.quiet, "Print nothing on success");
+
   try {
     app.parse(argc, argv);
+    if (*study_cmd && !*merge_cmd && study.file.empty()) {
+      throw CLI::RequiredError("FILE");
+    }
   } catch (const CLI::ParseError& e) {
     const int status = app.exit(e);  // prints help, version or the usage error
     return status == 0 ? kExitOk : kExitBadInput;
   }
 
   if (*run_cmd) return run_command(run);
+  if (*paper_cmd) return paper_command(paper);
+  if (*plot_cmd) return plot_command(plot);
   if (*scenario_cmd) return scenario_command(show);
   if (*check_cmd) return check_command(check);
+  if (*merge_cmd) return study_merge_command(merge);
+  if (*study_cmd) return study_command(study);
   return kExitBadInput;
 }

@@ -88,11 +88,13 @@ class JsonWriter {
 }  // namespace
 
 std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
-                         const std::string& scenario_source) {
+                         const std::string& scenario_source,
+                         std::optional<double> boundary_layer) {
   JsonWriter w;
   w.open();
   w.string("generator", "rovsmc");
   w.string("scenario", scenario_source);
+  if (boundary_layer) w.number("boundary_layer", *boundary_layer);
   w.open("settings");
   w.number("duration", settings.duration);
   w.number("step", settings.step);

@@ -14,16 +14,25 @@ add_executable(rovsmc_unit_tests
   test_output.cpp
   test_scenario.cpp
   test_realtime.cpp
+  test_study.cpp
 )
 target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
+# GCC 12 reports Eigen's AVX-512 reductions (maxCoeff) as reading uninitialized lanes, a false
+# positive that -march=native exposes in these tests' Eigen expressions on AVX-512 machines.
+# The library and the CLI build clean without this.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(rovsmc_unit_tests PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+endif()
 target_compile_definitions(rovsmc_unit_tests PRIVATE
   ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rovsmc_unit_tests DISCOVERY_TIMEOUT 60)
 
-# The paper's claims on full 50-s runs (Section IV; interpretation section 6).
+# The paper's claims about Figs. 3-19 (Section IV) on full 50-s runs.
 add_executable(rovsmc_claims_tests test_claims.cpp)
 target_link_libraries(rovsmc_claims_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
-gtest_discover_tests(rovsmc_claims_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS claims)
+# One process for the whole suite: the seven 50-s runs are shared by every claim.
+add_test(NAME paper_claims COMMAND rovsmc_claims_tests)
+set_tests_properties(paper_claims PROPERTIES LABELS claims)
 
 # The command-line contract: exit codes, messages, files.
 if(ROVSMC_BUILD_APPS)
@@ -34,6 +43,30 @@ if(ROVSMC_BUILD_APPS)
     ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(rovsmc_cli_tests rovsmc_cli)
   gtest_discover_tests(rovsmc_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+endif()
+
+# rovsmc paper / plot end to end: figures, report, verdicts (Debian's python3 + matplotlib).
+if(ROVSMC_BUILD_APPS)
+  find_program(ROVSMC_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT ROVSMC_TEST_PYTHON)
+    find_program(ROVSMC_TEST_PYTHON NAMES python3 REQUIRED)
+  endif()
+  add_test(NAME paper_command
+    COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_paper.py
+            $<TARGET_FILE:rovsmc_cli>)
+  set_tests_properties(paper_command PROPERTIES LABELS paper TIMEOUT 900)
+endif()
+
+# `rovsmc study`: determinism across threads, shards and MPI ranks; merge; SIGINT; exit codes.
+if(ROVSMC_BUILD_APPS)
+  add_executable(rovsmc_study_cli_tests test_study_cli.cpp)
+  target_link_libraries(rovsmc_study_cli_tests PRIVATE GTest::gtest_main rovsmc_build_options)
+  target_compile_definitions(rovsmc_study_cli_tests PRIVATE
+    ROVSMC_CLI="$<TARGET_FILE:rovsmc_cli>"
+    ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    $<$<BOOL:${ROVSMC_HAVE_MPI}>:ROVSMC_MPIEXEC="${MPIEXEC_EXECUTABLE}">)
+  add_dependencies(rovsmc_study_cli_tests rovsmc_cli)
+  gtest_discover_tests(rovsmc_study_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS study)
 endif()
 
 # find_package(rovsmc) from another project, against a staged install of this build.

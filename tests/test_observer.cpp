@@ -67,7 +67,7 @@ TEST(Observer, DerivativeIsTheObserverEquations) {
   ObserverParameters parameters;
   parameters.gamma1 = Vec4(8.0, 7.0, 6.0, 5.0);
   parameters.gamma2 = GainLaw::adapted(Vec4::Constant(9.0), Vec4::Constant(0.05), Vec4::Zero());
-  parameters.filter_time_constant = 0.01;
+  parameters.filter_time_constant = 0.02;
   const Observer observer(nominal, parameters);
   std::mt19937 rng(3);
   for (int k = 0; k < 200; ++k) {
@@ -94,7 +94,7 @@ TEST(Observer, DerivativeIsTheObserverEquations) {
       sgn_z[i] = x.z[i] > 0 ? 1.0 : (x.z[i] < 0 ? -1.0 : 0.0);
     }
     const Vec4 eta_hat_dot = j * x.nu_hat + injection;
-    const Vec4 z_dot = (injection - x.z) / 0.01;
+    const Vec4 z_dot = (injection - x.z) / 0.02;
     // M0 nu_hat_dot = J^T (gamma2 sgn z) - C0 nu_hat - D0 nu_hat - g0 + tau.
     const Vec4 m0_nu_hat_dot =
         j.transpose() * x.gamma2.cwiseProduct(sgn_z) - nominal.coriolis(x.nu_hat) * x.nu_hat -

@@ -1,6 +1,7 @@
 // metrics.json: the metrics of every run of one invocation, keyed by controller name.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,10 @@ struct RunRecord {
 
 /// The JSON document (UTF-8, 2-space indent, keys in a fixed order, non-finite as null,
 /// numbers in shortest round-trip form). `scenario_source` names where the scenario came from.
+/// `boundary_layer`, when given, is recorded as the top-level "boundary_layer" (the Delta of
+/// eq. 65 used by the `_bl` runs of `rovsmc paper`).
 std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
-                         const std::string& scenario_source);
+                         const std::string& scenario_source,
+                         std::optional<double> boundary_layer = std::nullopt);
 
 }  // namespace rovsmc

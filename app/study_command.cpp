@@ -1,0 +1,447 @@
+#include "study_command.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#ifdef ROVSMC_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "commands.hpp"
+#include "figures.hpp"
+#include "rovsmc/output_file.hpp"
+#include "rovsmc/study.hpp"
+
+namespace rovsmc::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitInterrupted = 130;
+
+void error(const std::string& message) {
+  std::cerr << "rovsmc: error: " << message << '\n';
+}
+void warning(const std::string& message) {
+  std::cerr << "rovsmc: warning: " << message << '\n';
+}
+
+// SIGINT: the first stops launching runs (those running finish); the second kills.
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_sigint(int) {
+  g_interrupted.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
+bool read_file(const std::string& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::stringstream s;
+  s << in.rdbuf();
+  out = s.str();
+  return true;
+}
+
+bool make_directory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) error("cannot create output directory '" + dir.string() + "': " + ec.message());
+  return !ec;
+}
+
+std::string duration_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--";
+  const auto s = static_cast<long long>(seconds + 0.5);
+  char buffer[32];
+  if (s >= 3600) {
+    std::snprintf(buffer, sizeof buffer, "%lldh%02lldm", s / 3600, s / 60 % 60);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%lldm%02llds", s / 60, s % 60);
+  }
+  return buffer;
+}
+
+// "[#####-----] 120/3000 runs  3.4 runs/s  left 14m07s" on stderr, redrawn in place.
+void draw_progress(long long done, long long total, double elapsed) {
+  constexpr int kWidth = 30;
+  const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+  const int filled = static_cast<int>(fraction * kWidth);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.append(static_cast<std::size_t>(kWidth - filled), '-');
+  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const double left = rate > 0 ? static_cast<double>(total - done) / rate : -1.0;
+  std::fprintf(stderr, "\r[%s] %lld/%lld runs  %.1f runs/s  left %s\033[K", bar.c_str(), done,
+               total, rate, duration_text(left).c_str());
+  std::fflush(stderr);
+}
+
+// The study plot script: $ROVSMC_STUDY_PLOT_SCRIPT, else installed next to the executable
+// (../share/rovsmc), else the source tree this binary was built from.
+std::string find_study_plot_script() {
+  if (const char* env = std::getenv("ROVSMC_STUDY_PLOT_SCRIPT"); env != nullptr && *env != 0) {
+    return env;
+  }
+  std::vector<fs::path> candidates;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    candidates.push_back(self.parent_path() / ".." / "share" / "rovsmc" / "rovsmc_study_plot.py");
+  candidates.emplace_back(ROVSMC_SOURCE_STUDY_PLOT_SCRIPT);
+  for (const fs::path& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c).string();
+  }
+  return {};
+}
+
+// Draws DIR/figures/*.png. Not fatal: a study's numbers stand without its figures.
+void plot(const std::string& dir, bool quiet) {
+  const std::string script = find_study_plot_script();
+  if (script.empty()) {
+    warning("figures skipped: cannot find rovsmc_study_plot.py (set ROVSMC_STUDY_PLOT_SCRIPT)");
+    return;
+  }
+  std::vector<std::string> args{find_python(), script, dir};
+  if (quiet) args.emplace_back("--quiet");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    warning("figures skipped: " + args[0] + " " + script +
+            " failed (it needs numpy and matplotlib: scripts/install-deps); runs.csv and the "
+            "summaries are complete");
+  }
+}
+
+struct Counts {
+  long long ok = 0, diverged = 0, failed = 0;
+};
+Counts count(const std::vector<RunRow>& rows) {
+  Counts c;
+  for (const RunRow& r : rows) {
+    if (r.status == "ok") {
+      ++c.ok;
+    } else if (r.status == "diverged") {
+      ++c.diverged;
+    } else {
+      ++c.failed;
+    }
+  }
+  return c;
+}
+
+// The outputs of a complete (or interrupted) study from its sorted rows.
+int finish(const Study& study, const std::vector<RunRow>& rows, const std::string& dir,
+           bool partial, bool quiet, bool no_plots) {
+  try {
+    write_study_outputs(study, rows, dir, partial);
+    if (!partial && study.keep_worst > 0) {
+      const fs::path worst = fs::path(dir) / "worst";
+      if (!make_directory(worst)) return kExitOutputError;
+      for (const RunRow* r : worst_runs(study, rows)) {
+        rerun_with_log(
+            study, r->sample, r->controller,
+            (worst / ("sample" + std::to_string(r->sample) + "_" + r->controller + ".csv"))
+                .string());
+      }
+    }
+  } catch (const OutputError& e) {
+    error(e.what());
+    return kExitOutputError;
+  } catch (const ScenarioError& e) {
+    error(e.what());
+    return kExitOutputError;
+  }
+  const Counts c = count(rows);
+  const long long total = study.total_samples() * static_cast<long long>(study.controllers.size());
+  if (partial) {
+    error("interrupted: " + std::to_string(rows.size()) + " of " + std::to_string(total) +
+          " runs done; wrote " + (fs::path(dir) / "runs.partial.csv").string() + " and " +
+          (fs::path(dir) / "summary.partial.md").string() + " (marked partial)");
+    return kExitInterrupted;
+  }
+  if (!no_plots) plot(dir, quiet);
+  if (!quiet) {
+    std::printf(
+        "%lld runs: %lld ok, %lld diverged, %lld failed; wrote %s/runs.csv, summary.json, "
+        "summary.md\n",
+        static_cast<long long>(rows.size()), c.ok, c.diverged, c.failed, dir.c_str());
+  }
+  return kExitOk;
+}
+
+bool parse_shard(const std::string& text, int& shard, int& shards) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  try {
+    std::size_t a = 0, b = 0;
+    shard = std::stoi(text.substr(0, slash), &a);
+    shards = std::stoi(text.substr(slash + 1), &b);
+    return a == slash && b == text.size() - slash - 1 && shards >= 1 && shard >= 1 &&
+           shard <= shards;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// Launched by mpirun (Open MPI, or a PMI launcher)? Only then is MPI initialised, so a plain
+// `rovsmc study` never starts MPI's runtime.
+bool under_mpi_launcher() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) {
+    if (std::getenv(v) != nullptr) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int study_command(const StudyOptions& options) {
+  Study study;
+  int shard = 1, shards = 1;
+  try {
+    study = load_study(options.file);
+    if (options.samples < 0) {
+      throw StudyError("--samples " + std::to_string(options.samples) +
+                       ": out of range; allowed: N >= 1");
+    }
+    if (options.samples > 0) study.samples = options.samples;
+    if (!options.shard.empty() && !parse_shard(options.shard, shard, shards)) {
+      throw StudyError("--shard " + options.shard + ": allowed: I/N with 1 <= I <= N");
+    }
+    if (options.threads < 0) {
+      throw StudyError("--threads " + std::to_string(options.threads) +
+                       ": out of range; allowed: 0 (every core) or N >= 1");
+    }
+  } catch (const StudyError& e) {
+    error(e.what());
+    return kExitBadInput;
+  }
+
+  int rank = 0, ranks = 1;
+  bool mpi = false;
+#ifdef ROVSMC_HAVE_MPI
+  if (under_mpi_launcher()) {
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    mpi = true;
+  }
+#endif
+  struct MpiFinalize {
+    bool on;
+    ~MpiFinalize() {
+#ifdef ROVSMC_HAVE_MPI
+      if (on) MPI_Finalize();
+#endif
+    }
+  } finalize{mpi};
+
+  // This process's samples: the shard's (i mod N = I - 1), then every ranks-th of those.
+  std::vector<std::int64_t> owned;
+  {
+    std::int64_t position = 0;
+    for (std::int64_t i = 0; i < study.total_samples(); ++i) {
+      if (!in_shard(i, shard, shards)) continue;
+      if (position++ % ranks == rank) owned.push_back(i);
+    }
+  }
+  if (rank == 0 && !make_directory(options.out_dir)) return kExitOutputError;
+
+  std::signal(SIGINT, on_sigint);
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = static_cast<int>(std::min<std::int64_t>(
+      options.threads > 0 ? options.threads : hardware, std::max<std::int64_t>(1, owned.size())));
+  const auto controllers = static_cast<long long>(study.controllers.size());
+  std::vector<std::string> lines(owned.size());
+  std::vector<char> done(owned.size(), 0);
+  std::atomic<std::size_t> next{0};
+  std::atomic<long long> runs_done{0};
+  const auto worker = [&] {
+    while (!g_interrupted.load()) {
+      const std::size_t j = next.fetch_add(1);
+      if (j >= owned.size()) return;
+      const Sample sample = draw_sample(study, owned[j]);
+      std::string text;
+      for (const StudyRun& run : run_sample(study, owned[j]))
+        text += runs_csv_row(study, sample, run);
+      lines[j] = std::move(text);
+      done[j] = 1;
+      runs_done.fetch_add(controllers);
+    }
+  };
+  const bool progress = !options.quiet && rank == 0 && ::isatty(STDERR_FILENO) == 1;
+  const long long my_total = static_cast<long long>(owned.size()) * controllers;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    if (progress) {
+      while (runs_done.load() < my_total && !g_interrupted.load()) {
+        draw_progress(
+            runs_done.load(), my_total,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      }
+    }
+  }
+  if (progress) {
+    draw_progress(runs_done.load(), my_total,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::fprintf(stderr, "\n");
+  }
+  bool interrupted = g_interrupted.load();
+  std::string body;
+  for (std::size_t j = 0; j < owned.size(); ++j) {
+    if (done[j]) body += lines[j];
+  }
+
+#ifdef ROVSMC_HAVE_MPI
+  if (mpi) {
+    // Rank 0 gathers every rank's rows (text) and whether any was interrupted.
+    int local_interrupted = interrupted ? 1 : 0, any_interrupted = 0;
+    MPI_Allreduce(&local_interrupted, &any_interrupted, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    interrupted = any_interrupted != 0;
+    const int size = static_cast<int>(body.size());
+    std::vector<int> sizes(static_cast<std::size_t>(ranks));
+    MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::vector<int> offsets(static_cast<std::size_t>(ranks), 0);
+    std::string all;
+    if (rank == 0) {
+      long long sum = 0;
+      for (int r = 0; r < ranks; ++r) {
+        offsets[r] = static_cast<int>(sum);
+        sum += sizes[r];
+      }
+      all.resize(static_cast<std::size_t>(sum));
+    }
+    MPI_Gatherv(body.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
+    if (rank != 0) return interrupted ? kExitInterrupted : kExitOk;
+    body = std::move(all);
+  }
+#endif
+
+  std::vector<RunRow> rows;
+  try {
+    rows = parse_runs_csv(study, runs_csv_header(study) + body, "(rows)");
+  } catch (const StudyError& e) {
+    error(std::string("internal: ") + e.what());
+    return kExitOutputError;
+  }
+  sort_rows(study, rows);
+
+  if (!options.shard.empty()) {
+    // A shard writes its rows and a manifest for `rovsmc study merge`.
+    try {
+      std::string csv = runs_csv_header(study);
+      for (const RunRow& r : rows) csv += r.line;
+      const fs::path dir(options.out_dir);
+      if (interrupted) {
+        write_file_atomically((dir / "runs.partial.csv").string(), csv);
+        error("interrupted: shard " + options.shard + " incomplete; wrote " +
+              (dir / "runs.partial.csv").string() + " (merge needs complete shards)");
+        return kExitInterrupted;
+      }
+      fs::path parent = fs::path(options.file).parent_path();
+      if (parent.empty()) parent = ".";
+      std::error_code ec;
+      const std::string directory = fs::absolute(parent, ec).lexically_normal().string();
+      write_file_atomically((dir / "runs.csv").string(), csv);
+      write_file_atomically((dir / "shard.yaml").string(),
+                            shard_manifest(study, directory, shard, shards));
+      if (!options.quiet) {
+        std::printf("shard %d/%d: %zu runs; wrote %s/runs.csv and shard.yaml\n", shard, shards,
+                    rows.size(), options.out_dir.c_str());
+      }
+      return kExitOk;
+    } catch (const OutputError& e) {
+      error(e.what());
+      return kExitOutputError;
+    }
+  }
+  return finish(study, rows, options.out_dir, interrupted, options.quiet, options.no_plots);
+}
+
+int study_merge_command(const StudyMergeOptions& options) {
+  Study study;
+  std::vector<RunRow> rows;
+  try {
+    if (options.shard_dirs.empty()) throw StudyError("study merge: no shard directories given");
+    std::optional<ShardInfo> first;
+    std::set<int> seen;
+    for (const std::string& dir : options.shard_dirs) {
+      const std::string manifest_path = (fs::path(dir) / "shard.yaml").string();
+      std::string text;
+      if (!read_file(manifest_path, text)) {
+        throw StudyError("cannot read " + manifest_path +
+                         " (is it a complete shard of `rovsmc study --shard I/N`?)");
+      }
+      const ShardInfo info = parse_shard_manifest(text, manifest_path);
+      if (!first) {
+        first = info;
+        study = parse_study(info.text, info.source, info.directory);
+        study.samples = info.samples;
+      } else if (info.text != first->text || info.source != first->source ||
+                 info.shards != first->shards || info.samples != first->samples) {
+        throw StudyError(manifest_path + ": a shard of another study (or of another --samples)");
+      }
+      if (!seen.insert(info.shard).second) {
+        throw StudyError(manifest_path + ": shard " + std::to_string(info.shard) + " given twice");
+      }
+      const std::string csv_path = (fs::path(dir) / "runs.csv").string();
+      if (!read_file(csv_path, text)) throw StudyError("cannot read " + csv_path);
+      for (RunRow& r : parse_runs_csv(study, text, csv_path)) {
+        if (!in_shard(r.sample, info.shard, info.shards)) {
+          throw StudyError(csv_path + ": sample " + std::to_string(r.sample) +
+                           " does not belong to shard " + std::to_string(info.shard) + "/" +
+                           std::to_string(info.shards));
+        }
+        rows.push_back(std::move(r));
+      }
+    }
+    if (static_cast<int>(seen.size()) != first->shards) {
+      std::string missing;
+      for (int s = 1; s <= first->shards; ++s) {
+        if (!seen.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
+      }
+      throw StudyError("study merge: missing shard(s) " + missing + " of " +
+                       std::to_string(first->shards));
+    }
+    const auto expected =
+        static_cast<std::size_t>(study.total_samples()) * study.controllers.size();
+    if (rows.size() != expected) {
+      throw StudyError("study merge: " + std::to_string(rows.size()) + " rows; expected " +
+                       std::to_string(expected));
+    }
+  } catch (const StudyError& e) {
+    error(e.what());
+    return kExitBadInput;
+  }
+  sort_rows(study, rows);
+  if (!make_directory(options.out_dir)) return kExitOutputError;
+  return finish(study, rows, options.out_dir, false, options.quiet, options.no_plots);
+}
+
+}  // namespace rovsmc::cli

@@ -1,0 +1,31 @@
+// `rovsmc study`: Monte Carlo and sweep studies on every core, across shards or MPI ranks.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rovsmc::cli {
+
+struct StudyOptions {
+  std::string file;
+  long long samples = 0;  ///< 0: the study file's count
+  int threads = 0;        ///< 0: every hardware thread
+  std::string out_dir = "results/study";
+  std::string shard;  ///< "I/N", empty for all samples
+  bool quiet = false;
+  bool no_plots = false;
+};
+
+struct StudyMergeOptions {
+  std::string out_dir;
+  std::vector<std::string> shard_dirs;
+  bool quiet = false;
+  bool no_plots = false;
+};
+
+/// Exit status: 0 done (diverged or failed samples are results, not errors), 1 output error,
+/// 2 bad input, 130 interrupted (partial outputs written).
+int study_command(const StudyOptions& options);
+int study_merge_command(const StudyMergeOptions& options);
+
+}  // namespace rovsmc::cli

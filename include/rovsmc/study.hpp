@@ -1,0 +1,209 @@
+// Robustness studies: Monte Carlo draws and grid sweeps of scenario keys, every sample run for
+// every controller, aggregated into runs.csv and a summary (docs/studies.md).
+//
+// A study file names a base scenario, fixed overrides, the controllers, the number of samples,
+// a seed, the keys that vary and how, and the spec a run must meet. Sample i's draws depend only
+// on (seed, i, key index): a counter-based generator, so the result does not depend on thread
+// count, process count, shard or order of execution.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rovsmc/scenario.hpp"
+#include "rovsmc/simulation.hpp"
+
+namespace rovsmc {
+
+/// A study file that cannot be read or is invalid; the message names file:line:col, the key
+/// path and what is allowed.
+class StudyError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The counter-based generator.
+
+/// SplitMix64's finaliser of (seed, sample, key, draw): a 64-bit hash, statistically uniform.
+std::uint64_t counter_hash(std::uint64_t seed, std::uint64_t sample, std::uint64_t key,
+                           std::uint64_t draw);
+/// Uniform in the open interval (0, 1), from the top 53 bits of counter_hash.
+double counter_uniform(std::uint64_t seed, std::uint64_t sample, std::uint64_t key,
+                       std::uint64_t draw);
+
+/// How one varied key is drawn.
+struct Distribution {
+  enum class Kind {
+    kUniform,       ///< uniform on [lo, hi]
+    kNormal,        ///< normal(mean, std) restricted to [min, max] by rejection
+    kChoice,        ///< one of `choices`, equally likely
+    kScaleUniform,  ///< the base scenario's value times uniform on [lo, hi]
+    kScaleNormal,   ///< the base scenario's value times normal(mean, std) in [min, max]
+  };
+  Kind kind = Kind::kUniform;
+  double lo = 0.0, hi = 1.0;         ///< uniform, scale_uniform
+  double mean = 0.0, std = 1.0;      ///< normal, scale_normal
+  double min = -1e300, max = 1e300;  ///< normal bounds
+  std::vector<std::string> choices;  ///< choice: YAML scalars, as written
+  bool numeric() const { return kind != Kind::kChoice; }
+};
+
+/// Draw `stream` (0, 1, ... for the four DOF of a per-DOF key) of key `key` for sample `sample`.
+/// Returns a number (kChoice: the index of the choice, as a double). Uses counter values
+/// (seed, sample, key, 2^40 stream + j), j = 0, 1, ...; the normal uses Box-Muller on two of
+/// them per attempt and rejects values outside [min, max] (parse_study requires [min, max] to
+/// hold >= 1 % of the probability; after 2^20 attempts, a StudyError).
+double draw(const Distribution& distribution, std::uint64_t seed, std::uint64_t sample,
+            std::uint64_t key, std::uint64_t stream);
+
+// ---------------------------------------------------------------------------------------------
+// The study.
+
+/// A scenario key drawn at random per sample.
+struct VaryKey {
+  std::string key;  ///< scenario key path, as for --set
+  Distribution distribution;
+  bool per_dof = false;  ///< four independent draws (a list) instead of one for all DOF
+  /// For the scale distributions: the base scenario's value, 1 number or 4 (per DOF).
+  std::vector<double> base;
+};
+
+/// A scenario key swept over a grid of values (YAML scalars as text).
+struct SweepKey {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+/// Success thresholds. A run succeeds when its status is ok and every threshold set holds on
+/// every DOF: the maximum over the four DOF of the metric is at most the threshold.
+struct StudySpec {
+  std::optional<double> tracking_rms_max;    ///< max_dof tracking_rms [m, rad]
+  std::optional<double> tracking_max_max;    ///< max_dof tracking_max [m, rad]
+  std::optional<double> chattering_max;      ///< max_dof tau_total_variation [N/s, N m/s]
+  std::optional<double> control_energy_max;  ///< control_energy [N^2 s]
+};
+
+struct Study {
+  std::string source;     ///< the study file's name as given (prefixes messages)
+  std::string text;       ///< the study file's text
+  std::string base_file;  ///< the base scenario file, resolved; empty: the built-in paper one
+  std::string base_text;  ///< its text (empty for the built-in one)
+  std::vector<std::string> set;          ///< fixed overrides, KEY=VALUE
+  std::vector<std::string> controllers;  ///< to run, in order
+  std::int64_t samples = 100;            ///< without sweep: the total; with sweep: per grid point
+  std::uint64_t seed = 1;
+  std::vector<VaryKey> vary;
+  std::vector<SweepKey> sweep;  ///< 0, 1 or 2 keys; grid in row-major order (last key fastest)
+  StudySpec spec;
+  int keep_worst = 0;
+  /// The base scenario with `set` applied (validated when the study was parsed).
+  Scenario base;
+
+  std::int64_t grid_size() const;      ///< product of the sweep keys' value counts, 1 if none
+  std::int64_t total_samples() const;  ///< samples * grid_size()
+  /// The columns of the drawn values in runs.csv: a sweep key's name; a vary key's name, or
+  /// KEY_x, KEY_y, KEY_z, KEY_psi for a per-DOF draw.
+  std::vector<std::string> value_columns() const;
+};
+
+/// Parses a study; a relative `base:` is relative to `directory`. Throws StudyError.
+Study parse_study(const std::string& text, const std::string& source_name,
+                  const std::string& directory);
+/// Reads and parses the study file at `path`. Throws StudyError.
+Study load_study(const std::string& path);
+
+/// One sample's values: the text of each value column, and the overrides that apply them.
+struct Sample {
+  std::int64_t index = 0;
+  std::vector<std::string> values;     ///< per value_columns()
+  std::vector<std::string> overrides;  ///< KEY=VALUE, applied after the study's `set`
+};
+Sample draw_sample(const Study& study, std::int64_t index);
+
+/// The outcome of one (sample, controller) run.
+struct StudyRun {
+  enum class Status { kOk, kDiverged, kFailed };
+  std::int64_t sample = 0;
+  std::string controller;
+  Status status = Status::kOk;
+  std::string reason;  ///< why diverged or failed
+  Metrics metrics;     ///< valid when kOk
+};
+const char* status_name(StudyRun::Status status);
+
+/// Resolves sample `sample`'s scenario (throws ScenarioError if the drawn values are invalid).
+Scenario sample_scenario(const Study& study, const Sample& sample);
+
+/// Runs sample `index` for every controller of the study, without logging. Never throws for an
+/// invalid draw or a diverging run: those become kFailed and kDiverged.
+std::vector<StudyRun> run_sample(const Study& study, std::int64_t index);
+
+// ---------------------------------------------------------------------------------------------
+// runs.csv and the summary.
+
+/// The header line of runs.csv (with newline): sample, the value columns, controller, status,
+/// reason, then every metric flattened (tracking_rms_x ... final_gamma2_psi).
+std::string runs_csv_header(const Study& study);
+/// One row (with newline). `reason` has commas, quotes and newlines replaced so a row never
+/// needs CSV quoting.
+std::string runs_csv_row(const Study& study, const Sample& sample, const StudyRun& run);
+
+/// A parsed runs.csv row, as the summary needs it.
+struct RunRow {
+  std::int64_t sample = 0;
+  std::string controller;
+  std::string status;
+  std::vector<double> metrics;  ///< per metric column; empty unless status is ok
+  std::string line;             ///< the row as written, with newline
+};
+/// Parses the body rows of a runs.csv whose header must equal runs_csv_header(study). Throws
+/// StudyError naming `source` and the line.
+std::vector<RunRow> parse_runs_csv(const Study& study, const std::string& text,
+                                   const std::string& source);
+/// Sorts rows by sample, then by the study's controller order (stable, deterministic).
+void sort_rows(const Study& study, std::vector<RunRow>& rows);
+
+/// summary.json and summary.md of `rows` (sorted). `partial` marks an interrupted study.
+std::string summary_json(const Study& study, const std::vector<RunRow>& rows, bool partial);
+std::string summary_md(const Study& study, const std::vector<RunRow>& rows, bool partial);
+
+/// The runs to keep time series of: the study's keep_worst ok runs with the largest max-DOF
+/// tracking RMS (ties: lower sample first, then controller order).
+std::vector<const RunRow*> worst_runs(const Study& study, const std::vector<RunRow>& rows);
+
+/// Re-runs (sample, controller) with a CSV log to `csv_path` (a diverged run leaves
+/// .partial.csv). Throws ScenarioError, OutputError.
+void rerun_with_log(const Study& study, std::int64_t sample, const std::string& controller,
+                    const std::string& csv_path);
+
+/// Writes the study's outputs in `directory`, each atomically: runs.csv, summary.json and
+/// summary.md; or, when `partial`, runs.partial.csv, summary.partial.json and summary.partial.md.
+/// Either way the other set is removed, so the directory never mixes a complete and a partial
+/// study. `rows` sorted. Throws OutputError.
+void write_study_outputs(const Study& study, const std::vector<RunRow>& rows,
+                         const std::string& directory, bool partial);
+
+/// Percentile p in [0, 100] of sorted values, linear interpolation between order statistics
+/// (numpy's default); NaN when empty.
+double percentile(const std::vector<double>& sorted, double p);
+
+/// A shard manifest (shard.yaml): the study text and source, so `study merge` can rebuild the
+/// study, and which shard it is. Parsing checks it; throws StudyError.
+std::string shard_manifest(const Study& study, const std::string& directory, int shard, int shards);
+struct ShardInfo {
+  std::string source, directory, text;
+  std::int64_t samples = 0;  ///< Study::samples as run (after any --samples)
+  int shard = 1, shards = 1;
+};
+ShardInfo parse_shard_manifest(const std::string& text, const std::string& source);
+
+/// Does sample i belong to shard `shard` (1-based) of `shards`: i mod shards == shard - 1.
+inline bool in_shard(std::int64_t sample, int shard, int shards) {
+  return sample % shards == shard - 1;
+}
+
+}  // namespace rovsmc

@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Figures of a `rovsmc study` output directory (runs.csv, summary.json).
+
+    rovsmc_study_plot.py DIR [--quiet]
+
+writes DIR/figures/study_boxplots.png: per controller, box plots (5th-95th percentile whiskers)
+of the main metrics over the ok runs; and, for a sweep, DIR/figures/study_sweep.png: the median
+max-DOF tracking RMS over the grid (a heat map per controller for two keys, a curve per
+controller for one). Needs numpy and matplotlib (Debian: python3-matplotlib); exits 3 without.
+"""
+import csv
+import json
+import os
+import sys
+
+try:
+    import numpy as np
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as e:  # pragma: no cover
+    sys.stderr.write(f"rovsmc_study_plot.py: {e}; install python3-matplotlib\n")
+    sys.exit(3)
+
+DOF = ("x", "y", "z", "psi")
+VEL = ("u", "v", "w", "r")
+
+# name, label, columns whose maximum is the metric, log scale
+METRICS = [
+    ("tracking_rms", "tracking RMS, max over DOF [m, rad]", [f"tracking_rms_{d}" for d in DOF], True),
+    ("tracking_max", "tracking max, max over DOF [m, rad]", [f"tracking_max_{d}" for d in DOF], True),
+    ("chattering", "chattering: TV(tau)/s, max over DOF [N/s]",
+     [f"tau_total_variation_{d}" for d in DOF], True),
+    ("velocity_estimate_rms", "velocity estimate RMS, max over DOF [m/s, rad/s]",
+     [f"velocity_estimate_rms_{d}" for d in VEL], True),
+    ("control_energy", "control energy [N^2 s]", ["control_energy"], False),
+    ("saturation_fraction", "saturation fraction", ["saturation_fraction"], False),
+]
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def metric(row, columns):
+    return max(float(row[c]) for c in columns)
+
+
+def boxplots(rows, summary, out, controllers):
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
+    for ax, (name, label, columns, log) in zip(axes.flat, METRICS):
+        data = []
+        for c in controllers:
+            values = [metric(r, columns) for r in rows if r["controller"] == c and r["status"] == "ok"]
+            data.append(values if values else [np.nan])
+        ax.boxplot(data, whis=(5, 95), showfliers=True, flierprops={"markersize": 2, "alpha": 0.4})
+        ax.set_xticks(range(1, len(controllers) + 1), controllers)
+        if log and all(np.nanmin(d) > 0 for d in data if np.isfinite(d).any()):
+            ax.set_yscale("log")
+        ax.set_title(label, fontsize=9)
+        spec = summary.get("spec", {})
+        threshold = {"tracking_rms": "tracking_rms_max", "tracking_max": "tracking_max_max",
+                     "chattering": "chattering_max", "control_energy": "control_energy_max"}.get(name)
+        if threshold in spec:
+            ax.axhline(spec[threshold], color="tab:red", linestyle="--", linewidth=1, label="spec")
+            ax.legend(fontsize=8, loc="best")
+        ax.grid(True, axis="y", alpha=0.3)
+    rates = ", ".join(
+        f"{c}: {100 * summary['controllers'][c]['success_rate']:.1f} %"
+        for c in controllers if summary["controllers"][c]["success_rate"] is not None)
+    fig.suptitle(f"{summary['study']}: {summary['samples']} samples; success rate vs spec: {rates}",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def sweep_figure(rows, summary, out, controllers):
+    keys = summary["sweep"]
+    columns = METRICS[0][2]
+
+    def grid_values(key):
+        seen = []
+        for r in rows:
+            if r[key] not in seen:
+                seen.append(r[key])
+        return seen
+
+    axes_values = [grid_values(k) for k in keys]
+    grids = {}
+    for c in controllers:
+        if len(keys) == 2:
+            z = np.full((len(axes_values[0]), len(axes_values[1])), np.nan)
+            for i, a in enumerate(axes_values[0]):
+                for j, b in enumerate(axes_values[1]):
+                    v = [metric(r, columns) for r in rows if r["controller"] == c
+                         and r["status"] == "ok" and r[keys[0]] == a and r[keys[1]] == b]
+                    if v:
+                        z[i, j] = np.median(v)
+        else:
+            z = np.array([np.median(v) if v else np.nan for v in (
+                [metric(r, columns) for r in rows if r["controller"] == c and r["status"] == "ok"
+                 and r[keys[0]] == a] for a in axes_values[0])])
+        grids[c] = z
+    finite = np.concatenate([g[np.isfinite(g) & (g > 0)].ravel() for g in grids.values()])
+    vmin, vmax = (np.log10(finite.min()), np.log10(finite.max())) if finite.size else (None, None)
+    fig, axes = plt.subplots(1, len(controllers), figsize=(4.6 * len(controllers), 4.2),
+                             squeeze=False)
+    image = None
+    for ax, c in zip(axes[0], controllers):
+        z = grids[c]
+        if len(keys) == 2:
+            image = ax.imshow(np.log10(z), origin="lower", aspect="auto", cmap="viridis",
+                              vmin=vmin, vmax=vmax)
+            for i in range(z.shape[0]):
+                for j in range(z.shape[1]):
+                    if np.isfinite(z[i, j]):
+                        ax.text(j, i, f"{1000 * z[i, j]:.1f}", ha="center", va="center",
+                                fontsize=6, color="white")
+            ax.set_xticks(range(len(axes_values[1])), axes_values[1], fontsize=7, rotation=45)
+            ax.set_yticks(range(len(axes_values[0])), axes_values[0], fontsize=7)
+            ax.set_xlabel(keys[1], fontsize=8)
+            ax.set_ylabel(keys[0], fontsize=8)
+        else:
+            ax.semilogy([float(a) for a in axes_values[0]], z, "o-")
+            ax.set_xlabel(keys[0], fontsize=8)
+            ax.set_ylabel("median tracking RMS, max over DOF [m, rad]", fontsize=8)
+            ax.grid(True, alpha=0.3)
+        ax.set_title(c)
+    if image is not None:
+        fig.colorbar(image, ax=list(axes[0]), label="log10 median max-DOF tracking RMS "
+                     "(cells: mm, mrad)")
+        fig.suptitle(f"{summary['study']}: median over the ok runs of each grid point", fontsize=10)
+    else:
+        fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main(argv):
+    args = [a for a in argv[1:] if not a.startswith("--")]
+    quiet = "--quiet" in argv
+    if len(args) != 1:
+        sys.stderr.write(__doc__)
+        return 2
+    directory = args[0]
+    rows = read_rows(os.path.join(directory, "runs.csv"))
+    with open(os.path.join(directory, "summary.json")) as f:
+        summary = json.load(f)
+    controllers = list(summary["controllers"].keys())
+    figures = os.path.join(directory, "figures")
+    os.makedirs(figures, exist_ok=True)
+    written = [os.path.join(figures, "study_boxplots.png")]
+    boxplots(rows, summary, written[0], controllers)
+    if summary.get("sweep"):
+        written.append(os.path.join(figures, "study_sweep.png"))
+        sweep_figure(rows, summary, written[-1], controllers)
+    if not quiet:
+        print("wrote " + ", ".join(written))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

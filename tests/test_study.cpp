@@ -1,0 +1,247 @@
+// Robustness studies, library side: the counter-based generator, study files, draws, runs.csv
+// and the summary.
+#include "rovsmc/study.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace {
+
+using rovsmc::Distribution;
+using rovsmc::Study;
+using rovsmc::StudyError;
+
+// A short study: 1-s runs, settled after 0.5 s.
+const std::string kShort = "set: [simulation.duration=1, simulation.settling_time=0.5]\n";
+
+Study parse(const std::string& text) {
+  return rovsmc::parse_study(text, "study.yaml", ".");
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const StudyError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(StudyGenerator, UniformIsInTheOpenUnitIntervalWithMeanOneHalf) {
+  double sum = 0.0, sum_sq = 0.0;
+  constexpr int kDraws = 200000;
+  for (int i = 0; i < kDraws; ++i) {
+    const double u = rovsmc::counter_uniform(1, static_cast<std::uint64_t>(i), 3, 0);
+    ASSERT_GT(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+    sum_sq += u * u;
+  }
+  const double mean = sum / kDraws;
+  const double variance = sum_sq / kDraws - mean * mean;
+  // Standard error of the mean: sqrt(1/12 / N) = 6.5e-4; 5 sigma.
+  EXPECT_NEAR(mean, 0.5, 3.3e-3);
+  EXPECT_NEAR(variance, 1.0 / 12.0, 1e-3);
+}
+
+TEST(StudyGenerator, DependsOnlyOnTheCounter) {
+  EXPECT_EQ(rovsmc::counter_hash(1, 2, 3, 4), rovsmc::counter_hash(1, 2, 3, 4));
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed : {1u, 2u}) {
+    for (std::uint64_t i = 0; i < 3; ++i) {
+      for (std::uint64_t k = 0; k < 3; ++k) seen.insert(rovsmc::counter_hash(seed, i, k, 0));
+    }
+  }
+  EXPECT_EQ(seen.size(), 18u);
+}
+
+TEST(StudyGenerator, NormalHasItsMeanAndStdAndRespectsBounds) {
+  Distribution d;
+  d.kind = Distribution::Kind::kNormal;
+  d.mean = 2.0;
+  d.std = 0.5;
+  double sum = 0.0, sum_sq = 0.0;
+  constexpr int kDraws = 100000;
+  for (int i = 0; i < kDraws; ++i) {
+    const double x = rovsmc::draw(d, 9, static_cast<std::uint64_t>(i), 0, 0);
+    sum += x;
+    sum_sq += x * x;
+  }
+  const double mean = sum / kDraws;
+  EXPECT_NEAR(mean, 2.0, 5 * 0.5 / std::sqrt(kDraws));
+  EXPECT_NEAR(std::sqrt(sum_sq / kDraws - mean * mean), 0.5, 0.01);
+
+  d.min = 1.9;
+  d.max = 2.6;
+  double lowest = 1e9, highest = -1e9;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = rovsmc::draw(d, 9, static_cast<std::uint64_t>(i), 0, 1);
+    lowest = std::min(lowest, x);
+    highest = std::max(highest, x);
+  }
+  EXPECT_GE(lowest, 1.9);
+  EXPECT_LE(highest, 2.6);
+  EXPECT_LT(lowest, 1.91);
+  EXPECT_GT(highest, 2.58);
+}
+
+TEST(StudyGenerator, UniformAndChoiceCoverTheirRange) {
+  Distribution u;
+  u.lo = -3.0;
+  u.hi = 5.0;
+  Distribution c;
+  c.kind = Distribution::Kind::kChoice;
+  c.choices = {"a", "b", "c"};
+  std::vector<int> counts(3, 0);
+  double sum = 0.0;
+  constexpr int kDraws = 60000;
+  for (int i = 0; i < kDraws; ++i) {
+    const double x = rovsmc::draw(u, 4, static_cast<std::uint64_t>(i), 1, 0);
+    ASSERT_GE(x, -3.0);
+    ASSERT_LE(x, 5.0);
+    sum += x;
+    ++counts[static_cast<std::size_t>(rovsmc::draw(c, 4, static_cast<std::uint64_t>(i), 2, 0))];
+  }
+  EXPECT_NEAR(sum / kDraws, 1.0, 5 * 8.0 / std::sqrt(12.0 * kDraws));
+  for (const int n : counts) EXPECT_NEAR(n, kDraws / 3, 600);
+}
+
+TEST(StudyFile, DrawsAreOverridesOfTheBaseScenario) {
+  const Study s = parse(kShort +
+                        "samples: 5\nseed: 3\nvary:\n"
+                        "  vehicle.mass: {scale_uniform: [0.7, 1.3]}\n"
+                        "  disturbance.amplitude: {uniform: [0, 0.3], per_dof: true}\n"
+                        "  thrusters.saturate: {choice: [true, false]}\n");
+  EXPECT_EQ(s.total_samples(), 5);
+  EXPECT_EQ(s.controllers, (std::vector<std::string>{"antsmc", "ntsmc", "smc"}));
+  EXPECT_EQ(s.value_columns(),
+            (std::vector<std::string>{"vehicle.mass_scale", "disturbance.amplitude_x",
+                                      "disturbance.amplitude_y", "disturbance.amplitude_z",
+                                      "disturbance.amplitude_psi", "thrusters.saturate"}));
+  const rovsmc::Sample a = rovsmc::draw_sample(s, 2);
+  const rovsmc::Sample b = rovsmc::draw_sample(s, 2);
+  EXPECT_EQ(a.values, b.values);
+  ASSERT_EQ(a.overrides.size(), 3u);
+  const double factor = std::stod(a.values[0]);
+  EXPECT_GE(factor, 0.7);
+  EXPECT_LE(factor, 1.3);
+  const rovsmc::Scenario scenario = rovsmc::sample_scenario(s, a);
+  EXPECT_EQ(scenario.loop.plant.mass, 5.1 * factor);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(scenario.loop.disturbance.amplitude[j], std::stod(a.values[1 + j]));
+  }
+  EXPECT_EQ(scenario.simulation.duration, 1.0);
+  // Another sample draws other values.
+  EXPECT_NE(rovsmc::draw_sample(s, 3).values, a.values);
+}
+
+TEST(StudyFile, TheExampleStudyLoadsWithItsBaseRelativeToItself) {
+  const Study s = rovsmc::load_study(ROVSMC_SOURCE_DIR "/studies/model_error.yaml");
+  EXPECT_EQ(s.total_samples(), 1000);
+  EXPECT_EQ(s.vary.size(), 16u);
+  EXPECT_NE(s.base_file.find("scenarios/paper.yaml"), std::string::npos);
+}
+
+TEST(StudyFile, SweepIsAGridTimesSamples) {
+  const Study s = parse(kShort +
+                        "samples: 2\nsweep:\n"
+                        "  nominal_scale: {linspace: [0.6, 1.0, 3]}\n"
+                        "  disturbance.frequency_hz: {values: [0.1, 0.2]}\n");
+  EXPECT_EQ(s.grid_size(), 6);
+  EXPECT_EQ(s.total_samples(), 12);
+  EXPECT_EQ(s.sweep[0].values, (std::vector<std::string>{"0.6", "0.8", "1"}));
+  // Row-major, the last key fastest; `samples` consecutive samples per grid point.
+  EXPECT_EQ(rovsmc::draw_sample(s, 0).values, (std::vector<std::string>{"0.6", "0.1"}));
+  EXPECT_EQ(rovsmc::draw_sample(s, 1).values, (std::vector<std::string>{"0.6", "0.1"}));
+  EXPECT_EQ(rovsmc::draw_sample(s, 2).values, (std::vector<std::string>{"0.6", "0.2"}));
+  EXPECT_EQ(rovsmc::draw_sample(s, 11).values, (std::vector<std::string>{"1", "0.2"}));
+}
+
+TEST(StudyFile, BadFilesAreRejectedWithLocationKeyAndAllowedRange) {
+  EXPECT_EQ(error_of("sampels: 3\n"),
+            "study.yaml:1:1: sampels: unknown key; did you mean 'samples'?");
+  EXPECT_EQ(
+      error_of("vary:\n  vehicle.mas: {uniform: [1, 2]}\n"),
+      "study.yaml:2:3: vary.vehicle.mas: no scenario key 'vehicle.mas'; did you mean 'mass'?");
+  EXPECT_EQ(error_of("vary:\n  vehicle.mass: {uniform: [2, 1]}\n"),
+            "study.yaml:2:27: vary.vehicle.mass.uniform: lo = 2 > hi = 1; allowed: lo <= hi");
+  EXPECT_EQ(error_of("samples: 0\n"),
+            "study.yaml:1:10: samples: 0 is out of range; allowed: an integer 1..10000000");
+  EXPECT_NE(error_of("controllers: [antsmc, foo]\n").find("'foo' is not a controller"),
+            std::string::npos);
+  EXPECT_NE(error_of("vary:\n  vehicle.mass: {normal: {mean: 1, std: 0}}\n")
+                .find("vary.vehicle.mass.normal.std: 0 is out of range; allowed: std > 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("vary:\n  vehicle.mass: {normal: {mean: 1, std: 0.1, min: 3, max: 4}}\n")
+                .find("too little of the normal's probability"),
+            std::string::npos);
+  EXPECT_NE(error_of("vary:\n  vehicle.mass: {uniform: [1, 2], per_dof: true}\n")
+                .find("vary.vehicle.mass: the value [5.1,5.1,5.1,5.1] does not apply"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("vary:\n  vehicle.mass: {uniform: [1, 2]\n").find("study.yaml:3:1: YAML syntax"),
+      std::string::npos);
+  EXPECT_NE(error_of("sweep:\n  vehicle.mass: {values: [-1]}\n").find("sweep.vehicle.mass"),
+            std::string::npos);
+  EXPECT_NE(error_of("spec: {tracking_rms: 1}\n").find("did you mean 'tracking_rms_max'"),
+            std::string::npos);
+}
+
+TEST(StudyRuns, InvalidAndDivergingSamplesAreRecordedNotThrown) {
+  // divergence_limit 0.3 stops the run at the first step (the observer filter starts at -0.31);
+  // a settling time beyond the duration is an invalid scenario.
+  const Study s = parse(kShort +
+                        "controllers: [smc]\nsamples: 12\nvary:\n"
+                        "  simulation.divergence_limit: {choice: [1000000, 0.3]}\n"
+                        "  simulation.settling_time: {uniform: [0.2, 1.5]}\n");
+  std::set<std::string> statuses;
+  std::vector<rovsmc::RunRow> rows;
+  std::string csv = rovsmc::runs_csv_header(s);
+  for (std::int64_t i = 0; i < s.total_samples(); ++i) {
+    for (const rovsmc::StudyRun& run : rovsmc::run_sample(s, i)) {
+      statuses.insert(rovsmc::status_name(run.status));
+      if (run.status != rovsmc::StudyRun::Status::kOk) {
+        EXPECT_FALSE(run.reason.empty());
+      }
+      csv += rovsmc::runs_csv_row(s, rovsmc::draw_sample(s, i), run);
+    }
+  }
+  EXPECT_EQ(statuses, (std::set<std::string>{"ok", "diverged", "failed"}));
+  rows = rovsmc::parse_runs_csv(s, csv, "runs.csv");
+  ASSERT_EQ(rows.size(), 12u);
+  const std::string json = rovsmc::summary_json(s, rows, false);
+  EXPECT_NE(json.find("\"partial\": false"), std::string::npos);
+  EXPECT_NE(json.find("\"runs_done\": 12"), std::string::npos);
+}
+
+TEST(StudySummary, PercentilesInterpolateLinearly) {
+  const std::vector<double> v{1.0, 2.0, 3.0, 4.0, 5.0};
+  EXPECT_EQ(rovsmc::percentile(v, 50), 3.0);
+  EXPECT_EQ(rovsmc::percentile(v, 0), 1.0);
+  EXPECT_EQ(rovsmc::percentile(v, 100), 5.0);
+  EXPECT_DOUBLE_EQ(rovsmc::percentile(v, 5), 1.2);
+  EXPECT_DOUBLE_EQ(rovsmc::percentile(v, 95), 4.8);
+  EXPECT_TRUE(std::isnan(rovsmc::percentile({}, 50)));
+}
+
+TEST(StudySummary, SuccessMeansOkAndEveryThresholdOnEveryDof) {
+  const Study s =
+      parse(kShort + "controllers: [antsmc]\nsamples: 1\nspec: {tracking_rms_max: 1}\n");
+  std::string csv = rovsmc::runs_csv_header(s);
+  for (const rovsmc::StudyRun& run : rovsmc::run_sample(s, 0)) {
+    csv += rovsmc::runs_csv_row(s, rovsmc::draw_sample(s, 0), run);
+  }
+  const auto rows = rovsmc::parse_runs_csv(s, csv, "runs.csv");
+  EXPECT_NE(rovsmc::summary_json(s, rows, false).find("\"successes\": 1, \"success_rate\": 1"),
+            std::string::npos);
+  const Study strict =
+      parse(kShort + "controllers: [antsmc]\nsamples: 1\nspec: {tracking_rms_max: 1e-9}\n");
+  EXPECT_NE(rovsmc::summary_json(strict, rows, false).find("\"successes\": 0, \"success_rate\": 0"),
+            std::string::npos);
+}
+
+}  // namespace

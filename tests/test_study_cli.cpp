@@ -1,0 +1,221 @@
+// `rovsmc study`: byte-identical outputs across threads, shards + merge and MPI ranks; exit
+// statuses; interruption.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result run(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+Result rovsmc(const std::string& arguments) {
+  return run(std::string(ROVSMC_CLI) + " " + arguments);
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("rovsmc_study_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Eight 1-s samples of two controllers; one key of each distribution, one per DOF, and a
+// divergence limit that stops some runs at once.
+const std::string kStudy =
+    "base: " ROVSMC_SOURCE_DIR
+    "/scenarios/paper.yaml\n"
+    "set: [simulation.duration=1, simulation.settling_time=0.5]\n"
+    "controllers: [antsmc, smc]\n"
+    "samples: 8\n"
+    "seed: 11\n"
+    "vary:\n"
+    "  vehicle.mass: {scale_uniform: [0.7, 1.3]}\n"
+    "  disturbance.amplitude: {uniform: [0, 0.3], per_dof: true}\n"
+    "  vehicle.linear_damping.X_u: {normal: {mean: -11.2, std: 2, min: -15, max: -8}}\n"
+    "  simulation.divergence_limit: {choice: [1000000, 1000000, 0.3]}\n"
+    "spec: {tracking_rms_max: 0.2, chattering_max: 50000}\n";
+
+fs::path study_file(const fs::path& dir) {
+  const fs::path path = dir / "study.yaml";
+  std::ofstream(path) << kStudy;
+  return path;
+}
+
+TEST(StudyCli, ThreadsDoNotChangeTheOutputs) {
+  const fs::path dir = fresh_dir("threads");
+  const fs::path study = study_file(dir);
+  ASSERT_EQ(rovsmc("study " + study.string() + " -q --no-plots --threads 1 --out " +
+                   (dir / "one").string())
+                .status,
+            0);
+  const Result r = rovsmc("study " + study.string() + " -q --no-plots --threads 2 --out " +
+                          (dir / "two").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string csv = read(dir / "one" / "runs.csv");
+  EXPECT_EQ(csv, read(dir / "two" / "runs.csv"));
+  EXPECT_EQ(read(dir / "one" / "summary.json"), read(dir / "two" / "summary.json"));
+  EXPECT_EQ(read(dir / "one" / "summary.md"), read(dir / "two" / "summary.md"));
+  // 8 samples x 2 controllers + header; diverged runs recorded, the study went on.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 17);
+  EXPECT_NE(csv.find(",diverged,"), std::string::npos);
+  EXPECT_NE(csv.find(",ok,"), std::string::npos);
+  EXPECT_EQ(csv.rfind("sample,vehicle.mass_scale,disturbance.amplitude_x,", 0), 0u);
+}
+
+TEST(StudyCli, ShardsMergeIntoTheSameBytes) {
+  const fs::path dir = fresh_dir("shards");
+  const fs::path study = study_file(dir);
+  ASSERT_EQ(
+      rovsmc("study " + study.string() + " -q --no-plots --out " + (dir / "all").string()).status,
+      0);
+  for (const char* shard : {"1/3", "2/3", "3/3"}) {
+    const std::string name = std::string("s") + shard[0];
+    const Result r = rovsmc("study " + study.string() + " -q --shard " + shard + " --out " +
+                            (dir / name).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  // Order of the shard arguments does not matter.
+  const Result r =
+      rovsmc("study merge " + (dir / "merged").string() + " " + (dir / "s3").string() + " " +
+             (dir / "s1").string() + " " + (dir / "s2").string() + " -q --no-plots");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"runs.csv", "summary.json", "summary.md"}) {
+    EXPECT_EQ(read(dir / "all" / f), read(dir / "merged" / f)) << f;
+  }
+  // A missing or repeated shard is bad input.
+  const Result missing = rovsmc("study merge " + (dir / "m2").string() + " " +
+                                (dir / "s1").string() + " " + (dir / "s2").string());
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("missing shard(s) 3 of 3"), std::string::npos) << missing.output;
+  const Result twice = rovsmc("study merge " + (dir / "m3").string() + " " + (dir / "s1").string() +
+                              " " + (dir / "s1").string() + " " + (dir / "s2").string());
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.output.find("given twice"), std::string::npos);
+}
+
+TEST(StudyCli, KeepWorstWritesTheTimeSeriesOfTheWorstRuns) {
+  const fs::path dir = fresh_dir("worst");
+  const fs::path study = dir / "study.yaml";
+  std::ofstream(study) << kStudy << "keep_worst: 2\n";
+  const Result r = rovsmc("study " + study.string() + " -q --no-plots --samples 3 --out " +
+                          (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string csv = read(dir / "out" / "runs.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // --samples 3, two controllers
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir / "out" / "worst")) {
+    names.push_back(e.path().filename().string());
+    EXPECT_EQ(read(e.path()).rfind("t,x,y,z,psi,", 0), 0u);
+  }
+  EXPECT_EQ(names.size(), 2u);
+}
+
+TEST(StudyCli, BadInputExitsTwoWithTheLocation) {
+  const fs::path dir = fresh_dir("bad");
+  const fs::path bad = dir / "bad.yaml";
+  std::ofstream(bad) << "samples: 3\nvary:\n  nominal_scale: {uniform: [1.3, 0.7]}\n";
+  const Result r = rovsmc("study " + bad.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find(bad.string() +
+                          ":3:28: vary.nominal_scale.uniform: lo = 1.3 > hi = 0.7; allowed: lo "
+                          "<= hi"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(rovsmc("study " + (dir / "none.yaml").string()).status, 2);
+  EXPECT_EQ(rovsmc("study").status, 2);
+  const fs::path study = study_file(dir);
+  EXPECT_EQ(rovsmc("study " + study.string() + " --shard 3/2").status, 2);
+  EXPECT_EQ(rovsmc("study " + study.string() + " --samples -1").status, 2);
+}
+
+TEST(StudyCli, SigintLeavesAnExplicitPartialStudy) {
+  const fs::path dir = fresh_dir("sigint");
+  const fs::path study = study_file(dir);
+  const fs::path out = dir / "out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    // 4000 samples: far more than can finish before the signal.
+    const std::string o = out.string(), s = study.string();
+    execl(ROVSMC_CLI, ROVSMC_CLI, "study", s.c_str(), "-q", "--no-plots", "--threads", "2",
+          "--samples", "4000", "--out", o.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(fs::exists(out / "runs.csv"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  const std::string csv = read(out / "runs.partial.csv");
+  const std::string json = read(out / "summary.partial.json");
+  EXPECT_NE(json.find("\"partial\": true"), std::string::npos);
+  EXPECT_NE(json.find("\"runs_total\": 8000"), std::string::npos);
+  const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  EXPECT_GT(rows, 0);
+  EXPECT_LT(rows, 8000);
+  EXPECT_NE(json.find("\"runs_done\": " + std::to_string(rows) + ","), std::string::npos);
+  EXPECT_NE(read(out / "summary.partial.md").find("PARTIAL"), std::string::npos);
+}
+
+#ifdef ROVSMC_MPIEXEC
+TEST(StudyCli, MpiRanksGiveTheSameBytes) {
+  const fs::path dir = fresh_dir("mpi");
+  const fs::path study = study_file(dir);
+  ASSERT_EQ(rovsmc("study " + study.string() + " -q --no-plots --threads 1 --out " +
+                   (dir / "single").string())
+                .status,
+            0);
+  for (const char* n : {"1", "2"}) {
+    const Result r =
+        run(std::string(ROVSMC_MPIEXEC) + " --allow-run-as-root --oversubscribe -n " + n + " " +
+            ROVSMC_CLI + " study " + study.string() + " -q --no-plots --threads 1 --out " +
+            (dir / (std::string("mpi") + n)).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* f : {"runs.csv", "summary.json", "summary.md"}) {
+      EXPECT_EQ(read(dir / "single" / f), read(dir / (std::string("mpi") + n) / f)) << n << f;
+    }
+  }
+}
+#endif
+
+}  // namespace
