@@ -21,7 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void error(const std::string& message) { std::cerr << "rovsmc: error: " << message << '\n'; }
+void error(const std::string& message) {
+  std::cerr << "rovsmc: error: " << message << '\n';
+}
 
 Scenario load(const ScenarioSource& source) {
   return source.file.empty() ? default_scenario_with(source.overrides)
@@ -83,7 +85,9 @@ class ProgressLog final : public LogSink {
   int last_percent_ = -1;
 };
 
-bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+bool stderr_is_terminal() {
+  return ::isatty(STDERR_FILENO) == 1;
+}
 
 // Simulates one controller, streaming its CSV to `csv_path`. On a numerical failure the rows
 // so far are kept as NAME.partial.csv and the failure is reported.
@@ -106,12 +110,11 @@ RunRecord run_one(const Scenario& scenario, const std::string& name,
     if (!quiet) std::printf("%s: wrote %s (%.2f s)\n", name.c_str(), csv_path.c_str(), seconds);
   } else {
     const std::string partial = csv.commit_partial();
-    error("controller '" + name + "' failed numerically at t = " +
-          format_double(result.fault.time) + " s: " + state_name(result.fault.state_index) +
-          " = " + format_double(result.fault.value) +
-          " (non-finite or beyond simulation.divergence_limit = " +
-          format_double(scenario.simulation.divergence_limit) + "); rows up to then in " +
-          partial);
+    error(
+        "controller '" + name + "' failed numerically at t = " + format_double(result.fault.time) +
+        " s: " + state_name(result.fault.state_index) + " = " + format_double(result.fault.value) +
+        " (non-finite or beyond simulation.divergence_limit = " +
+        format_double(scenario.simulation.divergence_limit) + "); rows up to then in " + partial);
   }
   return {name, std::move(result)};
 }
@@ -165,14 +168,14 @@ int run_command(const RunOptions& options) {
   try {
     for (std::size_t i = 0; i < controllers.size(); ++i) {
       const NamedController& c = *controllers[i];
-      const std::string label = "[" + std::to_string(i + 1) + "/" +
-                                std::to_string(controllers.size()) + "] " + c.name;
-      records.push_back(run_one(scenario, c.name, c.parameters,
-                                (dir / (c.name + ".csv")).string(), label, options.quiet));
+      const std::string label =
+          "[" + std::to_string(i + 1) + "/" + std::to_string(controllers.size()) + "] " + c.name;
+      records.push_back(run_one(scenario, c.name, c.parameters, (dir / (c.name + ".csv")).string(),
+                                label, options.quiet));
     }
     const std::string metrics_path = (dir / "metrics.json").string();
-    write_file_atomically(metrics_path,
-                          metrics_json(records, scenario.simulation, source_name(options.scenario)));
+    write_file_atomically(
+        metrics_path, metrics_json(records, scenario.simulation, source_name(options.scenario)));
     if (!options.quiet) std::printf("wrote %s\n", metrics_path.c_str());
   } catch (const OutputError& e) {
     error(e.what());
@@ -194,9 +197,10 @@ int paper_command(const PaperOptions& options) {
                           ": out of range; allowed: a finite Delta > 0 (eq. 65)");
     }
   } catch (const ScenarioError& e) {
-    error(std::string(e.what()) +
-          (options.scenario.file.empty() ? "" : " (rovsmc paper needs controllers named antsmc, "
-                                                "ntsmc and smc)"));
+    error(std::string(e.what()) + (options.scenario.file.empty()
+                                       ? ""
+                                       : " (rovsmc paper needs controllers named antsmc, "
+                                         "ntsmc and smc)"));
     return kExitBadInput;
   }
   const fs::path dir(options.out_dir);

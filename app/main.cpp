@@ -43,8 +43,9 @@ int main(int argc, char** argv) {
       "DIR/data/*.csv, DIR/metrics.json, DIR/figures/fig03..fig19 (PNG, SVG), DIR/report.md");
   add_scenario_options(*paper_cmd, paper.scenario);
   paper_cmd->add_option("--out", paper.out_dir, "Output directory")->capture_default_str();
-  paper_cmd->add_option("--boundary-layer", paper.boundary_layer,
-                        "Delta of eq. (65) for the second set of runs")
+  paper_cmd
+      ->add_option("--boundary-layer", paper.boundary_layer,
+                   "Delta of eq. (65) for the second set of runs")
       ->capture_default_str();
   paper_cmd->add_flag("--quiet,-q", paper.quiet, "Print nothing on success");
 

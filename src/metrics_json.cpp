@@ -88,8 +88,7 @@ class JsonWriter {
 }  // namespace
 
 std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
-                         const std::string& scenario_source,
-                         std::optional<double> boundary_layer) {
+                         const std::string& scenario_source, std::optional<double> boundary_layer) {
   JsonWriter w;
   w.open();
   w.string("generator", "rovsmc");
