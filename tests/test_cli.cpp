@@ -1,6 +1,7 @@
 // The command-line contract: files, CSV shape, exit statuses and messages.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "cli_support.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -13,36 +14,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result rovsmc(const std::string& arguments) {
-  const std::string command = std::string(ROVSMC_CLI) + " " + arguments + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rovsmc::test::read;
+using rovsmc::test::Result;
+using rovsmc::test::rovsmc;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("rovsmc_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return rovsmc::test::fresh_dir("rovsmc_cli_", name);
 }
 
 fs::path write_file(const fs::path& dir, const std::string& name, const std::string& text) {

@@ -15,44 +15,19 @@
 #include <thread>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
-
-Result run(const std::string& command_line) {
-  const std::string command = command_line + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
-Result rovsmc(const std::string& arguments) {
-  return run(std::string(ROVSMC_CLI) + " " + arguments);
-}
-
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rovsmc::test::read;
+using rovsmc::test::Result;
+using rovsmc::test::rovsmc;
+using rovsmc::test::run;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("rovsmc_study_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return rovsmc::test::fresh_dir("rovsmc_study_", name);
 }
 
 // Eight 1-s samples of two controllers; one key of each distribution, one per DOF, and a

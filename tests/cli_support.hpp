@@ -1,0 +1,55 @@
+// Helpers shared by the tests that drive the rovsmc executable: run a command, read a file,
+// make a fresh temporary directory.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace rovsmc::test {
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+/// Runs `command_line` through the shell with stderr merged into stdout.
+inline Result run(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+/// The rovsmc executable under test (ROVSMC_CLI) with `arguments`.
+inline Result rovsmc(const std::string& arguments) {
+  return run(std::string(ROVSMC_CLI) + " " + arguments);
+}
+
+inline std::string read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// An empty directory `prefix` + `name` under the test's temporary directory.
+inline std::filesystem::path fresh_dir(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / (prefix + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace rovsmc::test
