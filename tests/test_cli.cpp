@@ -121,6 +121,11 @@ struct BadInput {
   std::vector<std::string> expected;  // substrings of the message
 };
 
+// Test names and failure messages show the case's name, not the struct's bytes.
+void PrintTo(const BadInput& c, std::ostream* os) {
+  *os << c.name;
+}
+
 class CliBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(CliBadInput, ExitsTwoNamingTheProblem) {
