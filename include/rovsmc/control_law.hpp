@@ -59,6 +59,10 @@ class ControlLaw {
   Vec4 beta_alpha_inverse_;  // 1 / (beta alpha)
   Vec4 two_minus_alpha_;
   Vec4 boundary_layer_inverse_;  // 1 / Delta, unused where Delta = 0
+  // Exponents in sevenths (types.hpp: exponent_in_sevenths), 0 where std::pow is used; alpha's
+  // is also 0 where alpha = 1 (SMC: sig(e2)^1 = e2 exactly).
+  Eigen::Matrix<int, kDof, 1> alpha_sevenths_;
+  Eigen::Matrix<int, kDof, 1> phi_sevenths_;
 };
 
 }  // namespace rovsmc
