@@ -36,18 +36,29 @@ ClosedLoopState ClosedLoop::initial_state(const InitialConditions& initial) cons
   return s;
 }
 
+void ClosedLoop::time_signals(double t, TimeSignals& signals) const {
+  signals.reference = reference_.sample(t);
+  signals.disturbance = disturbance_.value(t);
+}
+
 void ClosedLoop::derivative(double t, const ClosedLoopState& x, ClosedLoopState& dx,
                             ClosedLoopOutputs& out) const {
+  TimeSignals signals;
+  time_signals(t, signals);
+  derivative(signals, x, dx, out);
+}
+
+void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x,
+                            ClosedLoopState& dx, ClosedLoopOutputs& out) const {
   // Heading: the true one for the plant; the observer and controller see it measured (exact).
   const double psi = x.eta()[3];
   const double c = std::cos(psi);
   const double s = std::sin(psi);
 
   // Controller: eta_hat, nu_hat and the reference give tau; allocation gives f_cmd.
-  const SignalSample reference = reference_.sample(t);
   ControlOutput control;
-  law_.evaluate(x.eta_hat(), x.nu_hat(), c, s, reference, x.switching_gain(), control);
-  out.reference = reference.value;
+  law_.evaluate(x.eta_hat(), x.nu_hat(), c, s, signals.reference, x.switching_gain(), control);
+  out.reference = signals.reference.value;
   out.tau = control.tau;
   out.sliding_variable = control.sliding_variable;
   out.command = thrusters_.allocate(control.tau);
@@ -55,13 +66,13 @@ void ClosedLoop::derivative(double t, const ClosedLoopState& x, ClosedLoopState&
   // Plant, body frame, with the earth-fixed disturbance rotated in.
   const Vec4 nu = x.nu();
   const Vec4 thrust_force = thrusters_.body_force(x.thrust());
-  const Vec4 disturbance = rotate_transposed(c, s, disturbance_.value(t));
+  const Vec4 disturbance = rotate_transposed(c, s, signals.disturbance);
   dx.eta() = rotate(c, s, nu);
   dx.nu() = plant_.acceleration(nu, thrust_force + disturbance);
   dx.thrust() = thrusters_.lag_derivative(x.thrust(), out.command);
 
   // Observer, driven by the measured position and the force it believes is applied.
-  ObserverState o{x.eta_hat(), x.nu_hat(), x.filter(), x.gamma2()};
+  const ObserverState o{x.eta_hat(), x.nu_hat(), x.filter(), x.gamma2()};
   ObserverState o_rate;
   observer_.derivative(o, x.eta(), c, s, thrusters_.body_force(out.command), o_rate);
   dx.eta_hat() = o_rate.eta_hat;

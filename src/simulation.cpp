@@ -1,6 +1,7 @@
 #include "rovsmc/simulation.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "rovsmc/rk4.hpp"
 
@@ -23,9 +24,12 @@ double grid_time(std::int64_t k, double h) {
 
 namespace {
 
-// First component that is non-finite or beyond the limit, or -1. One pass; NaN fails `<`.
+// First component that is non-finite or beyond the limit, or -1. NaN fails `<`.
 int first_fault(const ClosedLoopState& x, double limit) {
-  if ((x.x.array().abs() < limit).all()) return -1;
+  // Branch-free count first (vectorizes); the search only runs on a fault.
+  int outside = 0;
+  for (int i = 0; i < kStateSize; ++i) outside += !(std::abs(x.x[i]) < limit) ? 1 : 0;
+  if (outside == 0) return -1;
   for (int i = 0; i < kStateSize; ++i) {
     if (!(std::abs(x.x[i]) < limit)) return i;
   }
@@ -48,8 +52,17 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
   ClosedLoopOutputs outputs;        // at the start of the current step (stage 1)
   ClosedLoopOutputs stage_outputs;  // stages 2-4, discarded
   bool first_stage = true;
+  // The time signals of the latest stage time, reused while t stays the same bit for bit:
+  // stage 3 shares stage 2's t + h/2, and the next step's stage 1 shares stage 4's t + h when
+  // that sum is exactly the next grid time.
+  TimeSignals signals;
+  double signals_time = std::numeric_limits<double>::quiet_NaN();
   const auto rhs = [&](double t, const ClosedLoopState& state, ClosedLoopState& rate) {
-    loop.derivative(t, state, rate, first_stage ? outputs : stage_outputs);
+    if (!(t == signals_time)) {
+      loop.time_signals(t, signals);
+      signals_time = t;
+    }
+    loop.derivative(signals, state, rate, first_stage ? outputs : stage_outputs);
     first_stage = false;
   };
 

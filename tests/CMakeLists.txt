@@ -14,6 +14,7 @@ add_executable(rovsmc_unit_tests
   test_output.cpp
   test_scenario.cpp
   test_realtime.cpp
+  test_performance_equivalence.cpp
   test_study.cpp
 )
 target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)

@@ -8,6 +8,8 @@
 //   law:        see control_law.hpp, tau from eta_hat, nu_hat and eta_d
 #pragma once
 
+#include <utility>
+
 #include "rovsmc/control_law.hpp"
 #include "rovsmc/observer.hpp"
 #include "rovsmc/presets.hpp"
@@ -20,6 +22,9 @@ namespace rovsmc {
 /// Number of states of the closed loop: 4 + 4 + 5 + 4 + 4 + 4 + 4 + 4.
 inline constexpr int kStateSize = 33;
 
+template <class Expression>
+struct StateExpression;
+
 /// The closed loop's state as one vector, with named views. Plain value: copy, store, replay.
 struct ClosedLoopState {
   using Vector = Eigen::Matrix<double, kStateSize, 1>;
@@ -28,6 +33,13 @@ struct ClosedLoopState {
                        kGamma2 = 25, kGain = 29;
 
   Vector x = Vector::Zero();
+
+  /// Evaluates a lazy combination of states (see operator+ below) in one pass.
+  template <class Expression>
+  ClosedLoopState& operator=(const StateExpression<Expression>& e) {
+    x = e.vector;
+    return *this;
+  }
 
   auto eta() { return x.segment<4>(kEta); }  ///< earth-fixed position [m, rad]
   auto eta() const { return x.segment<4>(kEta); }
@@ -79,6 +91,13 @@ struct ClosedLoopOutputs {
   Vec4 sliding_variable = Vec4::Zero();  ///< s
 };
 
+/// The loop's inputs that depend on time alone: eta_d with its derivatives, and the
+/// earth-fixed disturbance d. RK4 stages at the same t (stages 2 and 3, at t + h/2) share them.
+struct TimeSignals {
+  SignalSample reference;           ///< eta_d, eta_d_dot, eta_d_ddot [m, rad, /s, /s^2]
+  Vec4 disturbance = Vec4::Zero();  ///< d(t), earth-fixed [N, N m]
+};
+
 /// The closed loop's right-hand side. Immutable after construction; thread-safe to share.
 class ClosedLoop {
  public:
@@ -100,6 +119,13 @@ class ClosedLoop {
   void derivative(double t, const ClosedLoopState& x, ClosedLoopState& dx,
                   ClosedLoopOutputs& outputs) const;
 
+  /// The reference and the disturbance at t.
+  void time_signals(double t, TimeSignals& signals) const;
+  /// dx/dt at x with the time signals of its instant given, time_signals(t, signals): the same
+  /// numbers as derivative(t, x, dx, outputs), bit for bit.
+  void derivative(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
+                  ClosedLoopOutputs& outputs) const;
+
  private:
   ClosedLoopParameters parameters_;
   VehicleModel plant_;
@@ -115,15 +141,51 @@ class ClosedLoop {
 
 namespace rovsmc {
 
-// Vector-space operations on the state, as the integrators need them (no allocation).
-inline ClosedLoopState operator+(const ClosedLoopState& a, const ClosedLoopState& b) {
-  return {a.x + b.x};
+// Vector-space operations on the state, as the integrators need them (no allocation). They are
+// lazy: a sum or a scaled state is an Eigen expression over the 33-vectors, evaluated in one pass
+// when it is assigned, so RK4's `x + h/2 k1` and `x + h/6 (k1 + 2 k2 + 2 k3 + k4)` build no
+// temporary states.
+
+/// A linear combination of states not yet evaluated; converts to a ClosedLoopState.
+template <class Expression>
+struct StateExpression {
+  Expression vector;
+  operator ClosedLoopState() const { return {vector}; }  // implicit: it stands for a state
+};
+
+namespace detail {
+template <class E>
+StateExpression<E> state_expression(E&& e) {
+  return {std::forward<E>(e)};
 }
-inline ClosedLoopState operator*(double h, const ClosedLoopState& a) {
-  return {h * a.x};
+inline const ClosedLoopState::Vector& vector_of(const ClosedLoopState& s) {
+  return s.x;
 }
-inline ClosedLoopState& operator+=(ClosedLoopState& a, const ClosedLoopState& b) {
-  a.x += b.x;
+template <class E>
+const E& vector_of(const StateExpression<E>& s) {
+  return s.vector;
+}
+template <class T>
+inline constexpr bool is_state_operand = false;
+template <>
+inline constexpr bool is_state_operand<ClosedLoopState> = true;
+template <class E>
+inline constexpr bool is_state_operand<StateExpression<E>> = true;
+}  // namespace detail
+
+template <class A, class B>
+requires detail::is_state_operand<A> && detail::is_state_operand<B>
+auto operator+(const A& a, const B& b) {
+  return detail::state_expression(detail::vector_of(a) + detail::vector_of(b));
+}
+template <class A>
+requires detail::is_state_operand<A>
+auto operator*(double h, const A& a) {
+  return detail::state_expression(h * detail::vector_of(a));
+}
+template <class A>
+requires detail::is_state_operand<A> ClosedLoopState& operator+=(ClosedLoopState& a, const A& b) {
+  a.x += detail::vector_of(b);
   return a;
 }
 

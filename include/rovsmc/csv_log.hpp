@@ -2,6 +2,9 @@
 // columns in the fixed order of kCsvHeader, every number in shortest round-trip form.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -16,25 +19,38 @@ inline constexpr std::string_view kCsvHeader =
     "tau_x,tau_y,tau_z,tau_psi,u1,u2,u3,u4,u5,s_x,s_y,s_z,s_psi,K_x,K_y,K_z,K_psi,gamma2_x,"
     "gamma2_y,gamma2_z,gamma2_psi";
 
+/// Number of columns of kCsvHeader (and of every row).
+inline constexpr int kCsvColumns = 42;
+static_assert(std::count(kCsvHeader.begin(), kCsvHeader.end(), ',') + 1 == kCsvColumns);
+
 /// Appends one CSV row (with newline) for `row` to `out`.
 void append_csv_row(std::string& out, const LogRow& row);
 
-/// A LogSink that streams rows to a file through AtomicFile, in blocks of about 1 MiB, so
-/// memory stays flat however long the run.
+/// A LogSink that streams rows to a file through AtomicFile, so memory stays flat however long
+/// the run. write() only copies the row's 42 numbers; a writer thread formats them and writes
+/// the file in blocks of about 1 MiB, so the text formatting runs beside the simulation (on a
+/// second core, when there is one) rather than inside its loop. The file is the same, byte for
+/// byte, as the header followed by append_csv_row() of every row.
 class CsvLog final : public LogSink {
  public:
+  /// Creates the temporary file (throws OutputError) and starts the writer thread.
   explicit CsvLog(std::string path);
+  /// Without commit: stops the writer and removes the temporary (the target is untouched).
+  ~CsvLog() override;
+  CsvLog(const CsvLog&) = delete;
+  CsvLog& operator=(const CsvLog&) = delete;
+
+  /// Queues one row. Throws OutputError if writing earlier rows failed, or after commit.
   void write(const LogRow& row) override;
-  /// Writes the remaining rows and moves the file into place.
+  /// Writes the remaining rows and moves the file into place. Throws OutputError.
   void commit();
   /// As commit(), under `path` with `.csv` replaced by `.partial.csv`, for a run that stopped
   /// early. Returns the path written.
   std::string commit_partial();
 
  private:
-  void flush();
-  AtomicFile file_;
-  std::string buffer_;
+  struct Writer;
+  std::unique_ptr<Writer> writer_;
 };
 
 }  // namespace rovsmc

@@ -39,14 +39,17 @@ class SineSignal {
 
   const SineParameters& parameters() const { return parameters_; }
 
-  /// Value only (one sine per DOF).
+  /// Value only (one sine per distinct angle).
   Vec4 value(double t) const;
-  /// Value, rate and acceleration (one sine and one cosine per DOF).
+  /// Value, rate and acceleration (one sine and one cosine per distinct angle).
   SignalSample sample(double t) const;
 
  private:
   SineParameters parameters_;
   Vec4 omega_;  // 2 pi f [rad/s]
+  // DOF i takes its sine and cosine from DOF same_angle_[i] <= i, the first with the same
+  // frequency and phase (bit for bit: then the angles are equal too). Section IV: all 0.
+  Eigen::Matrix<int, kDof, 1> same_angle_;
 };
 
 }  // namespace rovsmc
