@@ -1,22 +1,27 @@
 // The integration loop is real-time safe: no heap allocation in the right-hand side, in an RK4
-// step, or anywhere in a metrics-only simulation. Checked with a counting global operator new.
+// step, anywhere in a metrics-only simulation, or in a simulation streaming its CSV. Checked
+// with a counting global operator new that counts on the thread that asked for it (CsvLog's
+// writer thread formats and writes beside the loop; it is not the integration loop).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <filesystem>
 #include <new>
+#include <string>
 
 #include "rovsmc/closed_loop.hpp"
+#include "rovsmc/csv_log.hpp"
 #include "rovsmc/rk4.hpp"
 #include "rovsmc/simulation.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
+thread_local bool g_counting = false;  // on this thread only
 }  // namespace
 
 void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (g_counting) g_allocations.fetch_add(1);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
@@ -88,6 +93,29 @@ TEST(RealTime, MetricsOnlySimulationDoesNotAllocate) {
   const SimulationResult result = simulate(loop, {}, settings, nullptr);
   EXPECT_EQ(counter.count(), 0);
   EXPECT_TRUE(result.ok);
+}
+
+// Between the log's construction and its commit, the simulation thread allocates nothing: a
+// row is copied into a preallocated batch, a full batch is handed over under a mutex.
+TEST(RealTime, CsvLoggedSimulationDoesNotAllocateOnTheLoopThread) {
+  const ClosedLoop loop(paper_loop(antsmc_preset()));
+  SimulationSettings settings;
+  settings.duration = 5.0;  // 5001 rows: ten batches handed over, blocks written
+  settings.settling_time = 1.0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "rovsmc_realtime_csv_test.csv").string();
+  CsvLog log(path);
+  long allocations = 0;
+  {
+    AllocationCounter counter;
+    const SimulationResult result = simulate(loop, {}, settings, &log);
+    allocations = counter.count();
+    EXPECT_TRUE(result.ok);
+  }
+  log.commit();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(std::filesystem::file_size(path), 5001u * 42u);
+  std::filesystem::remove(path);
 }
 
 }  // namespace
