@@ -31,6 +31,7 @@ add_library(rovsmc
   src/observer.cpp
   src/output_file.cpp
   src/presets.cpp
+  src/random.cpp
   src/scenario.cpp
   src/signals.cpp
   src/simulation.cpp

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rovsmc/random.hpp"
 #include "rovsmc/scenario.hpp"
 #include "rovsmc/simulation.hpp"
 
@@ -24,16 +25,6 @@ class StudyError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-// ---------------------------------------------------------------------------------------------
-// The counter-based generator.
-
-/// SplitMix64's finaliser of (seed, sample, key, draw): a 64-bit hash, statistically uniform.
-std::uint64_t counter_hash(std::uint64_t seed, std::uint64_t sample, std::uint64_t key,
-                           std::uint64_t draw);
-/// Uniform in the open interval (0, 1), from the top 53 bits of counter_hash.
-double counter_uniform(std::uint64_t seed, std::uint64_t sample, std::uint64_t key,
-                       std::uint64_t draw);
 
 /// How one varied key is drawn.
 struct Distribution {
