@@ -33,6 +33,7 @@ add_library(rovsmc
   src/presets.cpp
   src/random.cpp
   src/scenario.cpp
+  src/sensor.cpp
   src/signals.cpp
   src/simulation.cpp
   src/study.cpp

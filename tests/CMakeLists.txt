@@ -13,6 +13,7 @@ add_executable(rovsmc_unit_tests
   test_metrics.cpp
   test_output.cpp
   test_scenario.cpp
+  test_sensor.cpp
   test_realtime.cpp
   test_performance_equivalence.cpp
   test_study.cpp

@@ -1,13 +1,17 @@
 // The integration loop is real-time safe: no heap allocation in the right-hand side, in an RK4
-// step, or anywhere in a metrics-only simulation. Checked with a counting global operator new.
+// step, in a sensor step, or anywhere in a metrics-only simulation. Checked with a counting global
+// operator new.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/sensor.hpp"
 #include "rovsmc/simulation.hpp"
 
 namespace {
@@ -61,6 +65,26 @@ TEST(RealTime, CounterSeesAllocations) {
   int* volatile p = new int(3);  // volatile: the new/delete pair may not be elided
   delete p;
   EXPECT_EQ(counter.count(), 1);
+}
+
+TEST(RealTime, SensorStepDoesNotAllocate) {
+  SensorParameters p;  // every stage of the model on: noise, bias, quantization, rate, latency
+  p.noise_std = Vec4(0.01, 0.01, 0.005, 0.002);
+  p.bias = Vec4::Constant(0.02);
+  p.quantization = Vec4::Constant(0.001);
+  p.rate_hz = 50;
+  p.latency = 0.1;
+  PositionSensor sensor(p, 2e-4);
+  double sum = 0.0;
+  AllocationCounter counter;
+  for (std::int64_t k = 0; k < 100000; ++k) {
+    sensor.step(k, Vec4::Constant(1e-5 * static_cast<double>(k)));
+    sum += sensor.measurement().sum();
+  }
+  sensor.reset();
+  sensor.step(0, Vec4::Zero());
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 TEST(RealTime, RightHandSideAndRk4StepDoNotAllocate) {

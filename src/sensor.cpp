@@ -1,0 +1,198 @@
+#include "rovsmc/sensor.hpp"
+
+#include <cassert>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <system_error>
+
+#include "rovsmc/random.hpp"
+
+namespace rovsmc {
+
+namespace {
+
+constexpr double kRelativeTolerance = 1e-9;
+// Sample periods and latencies longer than this many steps are refused (int64 step counts).
+constexpr double kMaxSteps = 1e15;
+
+// Shortest text that reads back to `value`, as the scenario writes numbers: fixed notation
+// while it stays short ("0.0002"), else scientific ("1e-300").
+std::string shortest(double value) {
+  std::array<char, 64> buffer;
+  char* const first = buffer.data();
+  char* const last = first + buffer.size();
+  auto result = std::to_chars(first, last, value, std::chars_format::fixed);
+  if (result.ec == std::errc() && result.ptr - first <= 24) return std::string(first, result.ptr);
+  result = std::to_chars(first, last, value);
+  return std::string(first, result.ptr);
+}
+
+// A suggested value without rounding noise (0.0002 * 3 prints as 0.0006).
+std::string rounded(double value) {
+  std::array<char, 32> buffer;
+  std::snprintf(buffer.data(), buffer.size(), "%.12g", value);
+  return buffer.data();
+}
+
+bool near_integer(double n) {
+  return std::abs(n - std::round(n)) <= kRelativeTolerance * n;
+}
+
+std::optional<SensorProblem> vec4_problem(const Vec4& v, const char* name, bool non_negative) {
+  for (int i = 0; i < kDof; ++i) {
+    const std::string field = std::string(name) + "[" + std::to_string(i) + "]";
+    if (!std::isfinite(v[i])) {
+      return SensorProblem{field, shortest(v[i]) + " is not a finite number", "a finite number"};
+    }
+    if (non_negative && v[i] < 0.0) {
+      return SensorProblem{field, shortest(v[i]) + " is out of range", std::string(name) + " >= 0"};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double step,
+                                            std::string_view step_name) {
+  const std::string h_name(step_name);
+  if (!(std::isfinite(step) && step > 0.0)) {
+    return SensorProblem{h_name, shortest(step) + " is out of range", h_name + " > 0"};
+  }
+  if (auto problem = vec4_problem(p.noise_std, "noise_std", true)) return problem;
+  if (auto problem = vec4_problem(p.bias, "bias", false)) return problem;
+  if (auto problem = vec4_problem(p.quantization, "quantization", true)) return problem;
+
+  const std::string h_text = h_name + " = " + shortest(step);
+  std::int64_t period = 1;
+  if (!(std::isfinite(p.rate_hz) && p.rate_hz >= 0.0)) {
+    return SensorProblem{"rate_hz", shortest(p.rate_hz) + " is out of range",
+                         "rate_hz >= 0 (0: a sample every plant step)"};
+  }
+  if (p.rate_hz > 0.0) {
+    const double n = 1.0 / p.rate_hz / step;  // plant steps per sample period
+    if (n < 1.0 - kRelativeTolerance) {
+      return SensorProblem{"rate_hz",
+                           shortest(p.rate_hz) + " is faster than one sample per " + h_text + " (" +
+                               rounded(1.0 / step) + " Hz)",
+                           "0 < rate_hz <= 1 / " + h_name + ", or 0 (a sample every plant step)"};
+    }
+    if (n > kMaxSteps) {
+      return SensorProblem{
+          "rate_hz",
+          shortest(p.rate_hz) + " is too slow: its period is " + rounded(n) + " steps of " + h_text,
+          "a period of at most 1e15 steps"};
+    }
+    if (!near_integer(n)) {
+      const double faster = 1.0 / (std::ceil(n) * step);
+      const double slower = 1.0 / (std::floor(n) * step);
+      return SensorProblem{"rate_hz",
+                           shortest(p.rate_hz) + " Hz has a period 1 / rate_hz of " + rounded(n) +
+                               " steps of " + h_text + ", not a whole number",
+                           "0 (a sample every plant step) or 1 / (n " + h_name +
+                               ") for an integer n >= 1 (relative tolerance 1e-9), e.g. " +
+                               rounded(faster) + " or " + rounded(slower)};
+    }
+    period = static_cast<std::int64_t>(std::llround(n));
+  }
+
+  if (!(std::isfinite(p.latency) && p.latency >= 0.0)) {
+    return SensorProblem{"latency", shortest(p.latency) + " is out of range", "latency >= 0 [s]"};
+  }
+  std::int64_t latency = 0;
+  if (p.latency > 0.0) {
+    const double n = p.latency / step;
+    if (n > kMaxSteps) {
+      return SensorProblem{
+          "latency", shortest(p.latency) + " is too long: " + rounded(n) + " steps of " + h_text,
+          "at most 1e15 steps"};
+    }
+    if (!near_integer(n)) {
+      const double below = std::floor(n) * step;
+      const double above = std::ceil(n) * step;
+      return SensorProblem{
+          "latency",
+          shortest(p.latency) + " is not an integer multiple of " + h_text + " (" + rounded(n) +
+              " steps)",
+          "an integer multiple of " + h_name + " (relative tolerance 1e-9), e.g. " +
+              (below > 0.0 ? rounded(below) + " or " : std::string()) + rounded(above)};
+    }
+    latency = static_cast<std::int64_t>(std::llround(n));
+  }
+
+  // Samples held at once: the one delivered and those taken since, ceil(L / P) of them.
+  const std::int64_t in_flight = (latency + period - 1) / period + 1;
+  if (in_flight > kMaxSamplesInFlight) {
+    const double longest = static_cast<double>((kMaxSamplesInFlight - 1) * period) * step;
+    return SensorProblem{"latency",
+                         shortest(p.latency) + " s keeps " + std::to_string(in_flight) +
+                             " samples in flight (sample period " + std::to_string(period) +
+                             " steps, " + h_text + ")",
+                         "latency <= " + std::to_string(kMaxSamplesInFlight - 1) +
+                             " sample periods = " + rounded(longest) +
+                             " s (a lower rate_hz allows a longer latency)"};
+  }
+  return std::nullopt;
+}
+
+SensorTiming sensor_timing(const SensorParameters& p, double step) {
+  if (const auto problem = sensor_problem(p, step)) {
+    // The step is the plant's, not a sensor field.
+    const std::string field = problem->field == "step" ? "step" : "sensor." + problem->field;
+    throw std::invalid_argument(field + ": " + problem->problem + "; allowed: " + problem->allowed);
+  }
+  SensorTiming timing;
+  if (p.rate_hz > 0.0) timing.period_steps = std::llround(1.0 / p.rate_hz / step);
+  if (p.latency > 0.0) timing.latency_steps = std::llround(p.latency / step);
+  return timing;
+}
+
+PositionSensor::PositionSensor(const SensorParameters& parameters, double step)
+    : parameters_(parameters), timing_(sensor_timing(parameters, step)) {
+  reset();
+}
+
+void PositionSensor::reset() {
+  for (Vec4& m : in_flight_) m.setZero();
+  delivered_ = -1;
+  measurement_.setZero();
+}
+
+Vec4 PositionSensor::reading(std::int64_t j, const Vec4& true_eta) const noexcept {
+  const SensorParameters& p = parameters_;
+  Vec4 m = true_eta;
+  for (int i = 0; i < kDof; ++i) {
+    if (p.bias[i] != 0.0) m[i] += p.bias[i];
+    if (p.noise_std[i] != 0.0) {
+      m[i] += p.noise_std[i] * counter_normal(p.seed, static_cast<std::uint64_t>(j),
+                                              static_cast<std::uint64_t>(i), 0);
+    }
+    if (p.quantization[i] > 0.0) m[i] = p.quantization[i] * std::round(m[i] / p.quantization[i]);
+  }
+  return m;
+}
+
+void PositionSensor::step(std::int64_t k, const Vec4& true_eta) noexcept {
+  assert(k >= 0);
+  const std::int64_t period = timing_.period_steps;
+  if (k % period == 0) {
+    const std::int64_t j = k / period;
+    Vec4& slot = in_flight_[static_cast<std::size_t>(j % kMaxSamplesInFlight)];
+    slot = reading(j, true_eta);
+    if (j == 0) {  // the reading before the first delivery
+      measurement_ = slot;
+      delivered_ = 0;
+    }
+  }
+  if (k >= timing_.latency_steps) {
+    const std::int64_t due = (k - timing_.latency_steps) / period;
+    if (due > delivered_) {
+      measurement_ = in_flight_[static_cast<std::size_t>(due % kMaxSamplesInFlight)];
+      delivered_ = due;
+    }
+  }
+}
+
+}  // namespace rovsmc
