@@ -73,6 +73,18 @@ initial:
   eta_hat: 0
   nu_hat: -0.2
 
+# The measured position, what the observer gets instead of eta (docs/sensors.md). Section IV
+# measures eta exactly: this ideal sensor changes nothing. Each sample is eta + bias + noise,
+# rounded to a multiple of `quantization`, delivered `latency` after it is taken and held until
+# the next delivery. Parsed and validated; the simulation does not use it yet.
+sensor:
+  noise_std: 0                      # white Gaussian noise per sample, std [m, rad]
+  bias: 0                           # constant offset [m, rad]
+  quantization: 0                   # resolution [m, rad]; 0: none
+  rate_hz: 0                        # samples per second, 1 / (n step); 0: one every step
+  latency: 0                        # from sampling to delivery [s], a multiple of step
+  seed: 1                           # of the noise: an integer in [0, 2^64 - 1]
+
 # Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc`, which
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
 # (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).

@@ -18,6 +18,8 @@
 #include <system_error>
 #include <utility>
 
+#include "rovsmc/sensor.hpp"
+
 namespace rovsmc {
 
 namespace {
@@ -98,6 +100,18 @@ initial:
   nu: 0
   eta_hat: 0
   nu_hat: -0.2
+
+# The measured position, what the observer gets instead of eta (docs/sensors.md). Section IV
+# measures eta exactly: this ideal sensor changes nothing. Each sample is eta + bias + noise,
+# rounded to a multiple of `quantization`, delivered `latency` after it is taken and held until
+# the next delivery. Parsed and validated; the simulation does not use it yet.
+sensor:
+  noise_std: 0                      # white Gaussian noise per sample, std [m, rad]
+  bias: 0                           # constant offset [m, rad]
+  quantization: 0                   # resolution [m, rad]; 0: none
+  rate_hz: 0                        # samples per second, 1 / (n step); 0: one every step
+  latency: 0                        # from sampling to delivery [s], a multiple of step
+  seed: 1                           # of the noise: an integer in [0, 2^64 - 1]
 
 # Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc`, which
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
@@ -529,9 +543,9 @@ std::string allowed_text(const Rule& rule, std::string_view path) {
 // ---------------------------------------------------------------------------------------------
 // The schema.
 
-constexpr std::array<std::string_view, 8> kTopKeys = {"simulation",    "vehicle",    "thrusters",
-                                                      "nominal_scale", "reference",  "disturbance",
-                                                      "initial",       "controllers"};
+constexpr std::array<std::string_view, 9> kTopKeys = {"simulation",    "vehicle",   "thrusters",
+                                                      "nominal_scale", "reference", "disturbance",
+                                                      "initial",       "sensor",    "controllers"};
 constexpr std::array<std::string_view, 7> kSimulationKeys = {
     "duration",         "step",
     "log_interval",     "settling_time",
@@ -547,6 +561,8 @@ constexpr std::array<std::string_view, 6> kThrusterKeys = {
 constexpr std::array<std::string_view, 4> kSineKeys = {"amplitude", "frequency_hz", "phase",
                                                        "offset"};
 constexpr std::array<std::string_view, 4> kInitialKeys = {"eta", "nu", "eta_hat", "nu_hat"};
+constexpr std::array<std::string_view, 6> kSensorKeys = {"noise_std", "bias",    "quantization",
+                                                         "rate_hz",   "latency", "seed"};
 constexpr std::array<std::string_view, 3> kControllerKeys = {"preset", "observer", "law"};
 constexpr std::array<std::string_view, 3> kObserverKeys = {"gamma1", "gamma2",
                                                            "filter_time_constant"};
@@ -675,6 +691,8 @@ class Reader {
   void read_thrusters(const Tree& node, ThrusterParameters& t);
   void read_sine(const Tree& node, std::string_view path, SineParameters& s);
   void read_initial(const Tree& node, InitialConditions& s);
+  void read_sensor(const Tree& node, SensorParameters& s);
+  std::uint64_t unsigned_integer(const Tree& node, const std::string& path) const;
   std::vector<NamedController> read_controllers(const Tree& node);
   NamedController read_controller(const Key& key, const Tree& node);
   GainLaw read_gain(const Tree* node, const std::string& path,
@@ -684,6 +702,7 @@ class Reader {
   void check_multiple(std::string_view path, double value, double step) const;
   void check_vehicle(const ClosedLoopParameters& loop) const;
   void check_time_constants(const Scenario& s) const;
+  void check_sensor(const Scenario& s) const;
 
   std::string_view source_;
   // Where each scalar that takes part in a relation came from, by key path.
@@ -700,11 +719,13 @@ Scenario Reader::scenario(const Tree& root) {
   if (const Tree* n = root.find("reference")) read_sine(*n, "reference", s.loop.reference);
   if (const Tree* n = root.find("disturbance")) read_sine(*n, "disturbance", s.loop.disturbance);
   if (const Tree* n = root.find("initial")) read_initial(*n, s.initial);
+  if (const Tree* n = root.find("sensor")) read_sensor(*n, s.loop.sensor);
   if (const Tree* n = root.find("controllers")) s.controllers = read_controllers(*n);
 
   check_simulation(s.simulation);
   check_vehicle(s.loop);
   check_time_constants(s);
+  check_sensor(s);
   return s;
 }
 
@@ -771,6 +792,37 @@ void Reader::read_initial(const Tree& node, InitialConditions& s) {
   read(node, "nu", p, s.nu, kAnyFinite);
   read(node, "eta_hat", p, s.eta_hat, kAnyFinite);
   read(node, "nu_hat", p, s.nu_hat, kAnyFinite);
+}
+
+void Reader::read_sensor(const Tree& node, SensorParameters& s) {
+  constexpr std::string_view p = "sensor";
+  check_keys(node, p, kSensorKeys);
+  read(node, "noise_std", p, s.noise_std, kNonNegative);
+  read(node, "bias", p, s.bias, kAnyFinite);
+  read(node, "quantization", p, s.quantization, kNonNegative);
+  read(node, "rate_hz", p, s.rate_hz, kNonNegative);
+  read(node, "latency", p, s.latency, kNonNegative);
+  if (const Tree* n = node.find("seed")) s.seed = unsigned_integer(*n, join(p, "seed"));
+}
+
+// A whole number in [0, 2^64 - 1], written in decimal digits.
+std::uint64_t Reader::unsigned_integer(const Tree& node, const std::string& path) const {
+  constexpr std::string_view kAllowed = "an integer 0 <= seed <= 18446744073709551615";
+  if (node.kind != Tree::Kind::kScalar) {
+    fail(node.origin, path, "expected an integer, found " + describe(node), kAllowed);
+  }
+  std::string_view text = trim(node.scalar);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ptr != end || ec == std::errc::invalid_argument) {
+    fail(node.origin, path, "expected an integer, found " + describe(node), kAllowed);
+  }
+  if (ec == std::errc::result_out_of_range) {
+    fail(node.origin, path, describe(node) + " is out of range", kAllowed);
+  }
+  return value;
 }
 
 std::vector<NamedController> Reader::read_controllers(const Tree& node) {
@@ -1050,6 +1102,14 @@ void Reader::check_time_constants(const Scenario& s) const {
   }
 }
 
+// The sensor's clock must fit the plant's step grid (sensor.hpp states the rules).
+void Reader::check_sensor(const Scenario& s) const {
+  const auto problem = sensor_problem(s.loop.sensor, s.simulation.step, "simulation.step");
+  if (!problem) return;
+  const std::string path = "sensor." + problem->field;
+  fail_relation({path, "simulation.step"}, path, problem->problem, problem->allowed);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Overrides: `KEY.PATH=VALUE` replaces or creates one node of the tree.
 
@@ -1288,6 +1348,15 @@ std::string to_yaml(const Scenario& s) {
   e.line(1, "nu", yaml_vec4(s.initial.nu));
   e.line(1, "eta_hat", yaml_vec4(s.initial.eta_hat));
   e.line(1, "nu_hat", yaml_vec4(s.initial.nu_hat));
+
+  const SensorParameters& sensor = s.loop.sensor;
+  e.line(0, "sensor");
+  e.line(1, "noise_std", yaml_vec4(sensor.noise_std));
+  e.line(1, "bias", yaml_vec4(sensor.bias));
+  e.line(1, "quantization", yaml_vec4(sensor.quantization));
+  e.line(1, "rate_hz", number_text(sensor.rate_hz));
+  e.line(1, "latency", number_text(sensor.latency));
+  e.line(1, "seed", std::to_string(sensor.seed));
 
   e.line(0, "controllers");
   for (const NamedController& c : s.controllers) {

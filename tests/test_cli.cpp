@@ -114,6 +114,26 @@ TEST(Cli, CheckAcceptsAGoodFile) {
   EXPECT_NE(r.output.find("ok"), std::string::npos);
 }
 
+TEST(Cli, SensorBlockIsCheckedAndRoundTrips) {
+  const std::string set =
+      " --set sensor.noise_std=[0.02,0.02,0.005,0.005] --set sensor.rate_hz=10"
+      " --set sensor.latency=0.2 --set sensor.quantization=1/1024 --set sensor.seed=42";
+  const Result check =
+      rovsmc("check " + std::string(ROVSMC_SOURCE_DIR) + "/scenarios/paper.yaml" + set);
+  EXPECT_EQ(check.status, 0) << check.output;
+  const Result printed = rovsmc("scenario" + set);
+  ASSERT_EQ(printed.status, 0) << printed.output;
+  EXPECT_NE(printed.output.find("sensor:\n  noise_std: [0.02, 0.02, 0.005, 0.005]\n  bias: 0\n"
+                                "  quantization: 0.0009765625\n  rate_hz: 10\n  latency: 0.2\n"
+                                "  seed: 42\n"),
+            std::string::npos)
+      << printed.output;
+  const fs::path file = write_file(fresh_dir("sensor"), "resolved.yaml", printed.output);
+  const Result again = rovsmc("scenario --scenario " + file.string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_EQ(again.output, printed.output);
+}
+
 struct BadInput {
   std::string name;
   std::string yaml;                   // scenario file contents ("" = no file)
@@ -189,6 +209,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"missing_file", "", "run --scenario /nonexistent/x.yaml", {"/nonexistent/x.yaml"}},
         BadInput{"unknown_controller", "", "run --controller antsmx", {"antsmx", "antsmc"}},
         BadInput{"usage", "", "run --no-such-option", {"--no-such-option"}},
+        BadInput{"sensor_rate",
+                 "sensor:\n  rate_hz: 300\n",
+                 "",
+                 {"s.yaml:2:", "sensor.rate_hz", "simulation.step", "312.5"}},
         BadInput{"no_subcommand", "", "", {"subcommand"}}),
     [](const auto& test_info) { return test_info.param.name; });
 

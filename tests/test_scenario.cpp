@@ -136,6 +136,15 @@ void expect_identical(const Scenario& a, const Scenario& b) {
   expect_same(a.initial.eta_hat, b.initial.eta_hat, "initial.eta_hat");
   expect_same(a.initial.nu_hat, b.initial.nu_hat, "initial.nu_hat");
 
+  const SensorParameters& m = a.loop.sensor;
+  const SensorParameters& n = b.loop.sensor;
+  expect_same(m.noise_std, n.noise_std, "sensor.noise_std");
+  expect_same(m.bias, n.bias, "sensor.bias");
+  expect_same(m.quantization, n.quantization, "sensor.quantization");
+  expect_same(m.rate_hz, n.rate_hz, "sensor.rate_hz");
+  expect_same(m.latency, n.latency, "sensor.latency");
+  EXPECT_EQ(m.seed, n.seed) << "sensor.seed";
+
   ASSERT_EQ(a.controllers.size(), b.controllers.size());
   for (std::size_t i = 0; i < a.controllers.size(); ++i) {
     EXPECT_EQ(a.controllers[i].name, b.controllers[i].name);
@@ -840,6 +849,140 @@ TEST(ScenarioErrors, MissingFile) {
   const std::string path = testing::TempDir() + "no_such_scenario.yaml";
   EXPECT_EQ(error_of([&] { load_scenario(path); }),
             "cannot read scenario '" + path + "': No such file or directory");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The sensor block: the paper's sensor is ideal; values, broadcast lists, the seed, relations
+// to the step, round trips and overrides.
+
+TEST(SensorBlock, PaperScenarioHasTheIdealSensor) {
+  EXPECT_TRUE(default_scenario().loop.sensor.ideal());
+  EXPECT_TRUE(parse_scenario(std::string(default_scenario_yaml()), "paper").loop.sensor.ideal());
+  EXPECT_TRUE(parse_scenario("", "empty").loop.sensor.ideal());
+  EXPECT_EQ(default_scenario().loop.sensor.seed, 1u);
+}
+
+TEST(SensorBlock, ReadsEveryKeyAndBroadcastsScalars) {
+  const Scenario s = parse_scenario(
+      "sensor:\n"
+      "  noise_std: [0.01, 0.01, 0.005, 0.002]\n"
+      "  bias: 0.1\n"
+      "  quantization: [0.001, 0.001, 1/1000, 0]\n"
+      "  rate_hz: 10\n"
+      "  latency: 0.2\n"
+      "  seed: 18446744073709551615\n",
+      "x.yaml");
+  const SensorParameters& p = s.loop.sensor;
+  EXPECT_EQ(p.noise_std, v4(0.01, 0.01, 0.005, 0.002));
+  EXPECT_EQ(p.bias, all(0.1));
+  EXPECT_EQ(p.quantization, v4(0.001, 0.001, 1.0 / 1000.0, 0));
+  EXPECT_EQ(p.rate_hz, 10.0);
+  EXPECT_EQ(p.latency, 0.2);
+  EXPECT_EQ(p.seed, 18446744073709551615u);
+  EXPECT_FALSE(p.ideal());
+  // Missing keys keep the ideal sensor's values.
+  const SensorParameters q = parse_scenario("sensor: {bias: -0.5}\n", "x").loop.sensor;
+  EXPECT_EQ(q.bias, all(-0.5));
+  EXPECT_EQ(q.noise_std, all(0.0));
+  EXPECT_EQ(q.rate_hz, 0.0);
+  EXPECT_EQ(q.seed, 1u);
+}
+
+TEST(SensorBlock, RejectsBadValuesWithLocationAndRange) {
+  EXPECT_EQ(parse_error("sensor:\n  noise_std: [0.01, -1, 0, 0]\n"),
+            "x.yaml:2:21: sensor.noise_std[1]: -1 is out of range; allowed: noise_std >= 0");
+  EXPECT_EQ(parse_error("sensor:\n  quantization: -0.001\n"),
+            "x.yaml:2:17: sensor.quantization: -0.001 is out of range; allowed: quantization >= 0");
+  EXPECT_EQ(parse_error("sensor:\n  latency: -1\n"),
+            "x.yaml:2:12: sensor.latency: -1 is out of range; allowed: latency >= 0");
+  EXPECT_EQ(parse_error("sensor:\n  bias: .nan\n"),
+            "x.yaml:2:9: sensor.bias: '.nan' is not a finite number; allowed: a finite number");
+  EXPECT_EQ(parse_error("sensor:\n  noise_std: [0, 0, 0]\n"),
+            "x.yaml:2:14: sensor.noise_std: expected a number or a list of 4 numbers (one per "
+            "DOF), found a list of 3 values");
+  EXPECT_EQ(parse_error("sensor:\n  nois_std: 0.1\n"),
+            "x.yaml:2:3: sensor.nois_std: unknown key; did you mean 'noise_std'?");
+  EXPECT_EQ(parse_error("sensr: {}\n"), "x.yaml:1:1: sensr: unknown key; did you mean 'sensor'?");
+  EXPECT_EQ(parse_error("sensor: 5\n"), "x.yaml:1:9: sensor: expected a map, found '5'");
+}
+
+TEST(SensorBlock, SeedIsAnUnsignedInteger) {
+  constexpr const char* kAllowed = "; allowed: an integer 0 <= seed <= 18446744073709551615";
+  EXPECT_EQ(parse_scenario("sensor: {seed: 0}\n", "x").loop.sensor.seed, 0u);
+  EXPECT_EQ(parse_scenario("sensor: {seed: +42}\n", "x").loop.sensor.seed, 42u);
+  EXPECT_EQ(parse_error("sensor:\n  seed: -1\n"),
+            std::string("x.yaml:2:9: sensor.seed: expected an integer, found '-1'") + kAllowed);
+  EXPECT_EQ(parse_error("sensor:\n  seed: 1.5\n"),
+            std::string("x.yaml:2:9: sensor.seed: expected an integer, found '1.5'") + kAllowed);
+  EXPECT_EQ(parse_error("sensor:\n  seed: [1]\n"),
+            std::string("x.yaml:2:9: sensor.seed: expected an integer, found a list of 1 value") +
+                kAllowed);
+  EXPECT_EQ(
+      parse_error("sensor:\n  seed: 18446744073709551616\n"),
+      std::string("x.yaml:2:9: sensor.seed: '18446744073709551616' is out of range") + kAllowed);
+}
+
+TEST(SensorBlock, RateAndLatencyMustFitTheStep) {
+  EXPECT_EQ(parse_error("sensor:\n  latency: 0.00025\n"),
+            "x.yaml:2:12: sensor.latency: 0.00025 is not an integer multiple of simulation.step = "
+            "0.0002 (1.25 steps); allowed: an integer multiple of simulation.step (relative "
+            "tolerance 1e-9), e.g. 0.0002 or 0.0004");
+  EXPECT_EQ(parse_error("sensor:\n  rate_hz: 300\n"),
+            "x.yaml:2:12: sensor.rate_hz: 300 Hz has a period 1 / rate_hz of 16.6666666667 steps "
+            "of simulation.step = 0.0002, not a whole number; allowed: 0 (a sample every plant "
+            "step) or 1 / (n simulation.step) for an integer n >= 1 (relative tolerance 1e-9), "
+            "e.g. 294.117647059 or 312.5");
+  EXPECT_TRUE(contains(parse_error("sensor:\n  rate_hz: 10000\n"),
+                       "x.yaml:2:12: sensor.rate_hz: 10000 is faster than one sample per "
+                       "simulation.step = 0.0002 (5000 Hz)"));
+  EXPECT_TRUE(contains(parse_error("sensor:\n  latency: 0.5\n"),
+                       "x.yaml:2:12: sensor.latency: 0.5 s keeps 2501 samples in flight"));
+  // A rate that fits one step and not another: located at the step the user changed.
+  // (1250 Hz is 4 steps of 0.2 ms, 1.6 of 0.5 ms.)
+  EXPECT_TRUE(contains(parse_error("sensor: {rate_hz: 1250}\n", {"simulation.step=0.0005"}),
+                       "x.yaml:1:19: sensor.rate_hz: 1250 Hz has a period"));
+  EXPECT_TRUE(contains(override_error({"simulation.step=0.0005", "sensor.latency=0.0012"}),
+                       "--set sensor.latency=0.0012: sensor.latency: 0.0012 is not an integer "
+                       "multiple of simulation.step = 0.0005"));
+  EXPECT_TRUE(contains(override_error({"sensor.rate_hz=1250", "simulation.step=0.0005"}),
+                       "--set sensor.rate_hz=1250: sensor.rate_hz:"));
+  EXPECT_NO_THROW(parse_scenario("sensor: {rate_hz: 10, latency: 0.3}\n", "x"));
+  EXPECT_NO_THROW(parse_scenario("sensor: {rate_hz: 5000, latency: 0.0006}\n", "x"));
+}
+
+TEST(SensorBlock, SetOverridesEachKey) {
+  const Scenario s = default_scenario_with({"sensor.noise_std=[0.1, 0, 0, 0]", "sensor.bias=1/3",
+                                            "sensor.quantization=0.01", "sensor.rate_hz=250",
+                                            "sensor.latency=0.04", "sensor.seed=7"});
+  const SensorParameters& p = s.loop.sensor;
+  EXPECT_EQ(p.noise_std, v4(0.1, 0, 0, 0));
+  EXPECT_EQ(p.bias, all(1.0 / 3.0));
+  EXPECT_EQ(p.quantization, all(0.01));
+  EXPECT_EQ(p.rate_hz, 250.0);
+  EXPECT_EQ(p.latency, 0.04);
+  EXPECT_EQ(p.seed, 7u);
+  // On a file without a sensor block, --set creates it.
+  EXPECT_EQ(parse_scenario("nominal_scale: 1\n", "x", {"sensor.latency=0.002"}).loop.sensor.latency,
+            0.002);
+}
+
+TEST(SensorBlock, RoundTripsBitForBit) {
+  Scenario s = default_scenario();
+  // Always written, the ideal sensor too.
+  EXPECT_TRUE(contains(to_yaml(s),
+                       "\nsensor:\n  noise_std: 0\n  bias: 0\n  quantization: 0\n"
+                       "  rate_hz: 0\n  latency: 0\n  seed: 1\n"));
+  SensorParameters& p = s.loop.sensor;
+  p.noise_std = v4(0.1 + 0.2, 1.0 / 3.0, 0, 1e-7);
+  p.bias = v4(-0.0, 0.0, -1.0 / 7.0, 1e-310);
+  p.quantization = all(0.001 + 0.002);
+  p.rate_hz = 1.0 / (3.0 * s.simulation.step);
+  p.latency = 17 * s.simulation.step;
+  p.seed = 18446744073709551615u;
+  const std::string text = to_yaml(s);
+  const Scenario back = parse_scenario(text, "resolved.yaml");
+  expect_identical(back, s);
+  EXPECT_EQ(to_yaml(back), text);
 }
 
 }  // namespace

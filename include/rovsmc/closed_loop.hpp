@@ -13,6 +13,7 @@
 #include "rovsmc/control_law.hpp"
 #include "rovsmc/observer.hpp"
 #include "rovsmc/presets.hpp"
+#include "rovsmc/sensor.hpp"
 #include "rovsmc/signals.hpp"
 #include "rovsmc/thrusters.hpp"
 #include "rovsmc/vehicle.hpp"
@@ -73,6 +74,8 @@ struct ClosedLoopParameters {
   /// d(t), earth-fixed [N, N m]; Section IV: 0.1 sin(0.2 pi t).
   SineParameters disturbance = uniform_sine(0.1, 0.1);
   ControllerParameters controller = antsmc_preset();
+  /// The measured position (sensor.hpp); ideal by default. Not yet used by ClosedLoop.
+  SensorParameters sensor;
 };
 
 /// Initial values (Section IV: eta = -0.2, nu = 0, eta_hat = 0, nu_hat = -0.2).

@@ -1,7 +1,8 @@
 // Scenarios: the whole experiment of Section IV -- time grid, plant (Table I), thrusters,
-// model error, reference, disturbance, initial values and the controllers to compare
-// (Table II) -- as a YAML file. Parsed on top of the paper's values, overridden from the
-// command line (--set KEY.PATH=VALUE), validated completely, and written back resolved.
+// model error, reference, disturbance, initial values, the position sensor (sensor.hpp) and
+// the controllers to compare (Table II) -- as a YAML file. Parsed on top of the paper's values,
+// overridden from the command line (--set KEY.PATH=VALUE), validated completely, and written back
+// resolved.
 //
 // scenarios/paper.yaml documents the schema; the same text is compiled into the library as
 // the default scenario (default_scenario_yaml()).
@@ -29,8 +30,9 @@ struct NamedController {
 /// controllers and a zero reference; use default_scenario() for the paper's.)
 struct Scenario {
   SimulationSettings simulation;
-  /// Plant, nominal scale, thrusters, reference and disturbance. `loop.controller` is unused
-  /// here: each run takes its controller from `controllers`.
+  /// Plant, nominal scale, thrusters, reference, disturbance and sensor (validated against
+  /// `simulation.step`). `loop.controller` is unused here: each run takes its controller from
+  /// `controllers`.
   ClosedLoopParameters loop;
   InitialConditions initial;
   std::vector<NamedController> controllers;  ///< in file order, at least one
