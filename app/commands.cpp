@@ -34,6 +34,16 @@ std::string source_name(const ScenarioSource& source) {
   return source.file.empty() ? std::string("(built-in paper scenario)") : source.file;
 }
 
+// The sensor block is parsed and validated, but simulate() does not use it yet (docs/sensors.md):
+// refuse a run that would silently ignore it. Remove when the sensor is wired in.
+void require_ideal_sensor(const Scenario& scenario) {
+  if (!scenario.loop.sensor.ideal()) {
+    throw ScenarioError(
+        "sensor: a non-ideal sensor is not simulated yet (docs/sensors.md); allowed: the ideal "
+        "sensor (noise_std, bias, quantization, rate_hz and latency all 0)");
+  }
+}
+
 // The controllers to run, in the order asked; throws ScenarioError for an unknown name.
 std::vector<const NamedController*> select(const Scenario& scenario,
                                            const std::vector<std::string>& names) {
@@ -156,6 +166,7 @@ int run_command(const RunOptions& options) {
   std::vector<const NamedController*> controllers;
   try {
     scenario = load(options.scenario);
+    require_ideal_sensor(scenario);
     controllers = select(scenario, options.controllers);
   } catch (const ScenarioError& e) {
     error(e.what());
@@ -191,6 +202,7 @@ int paper_command(const PaperOptions& options) {
   std::vector<const NamedController*> controllers;
   try {
     scenario = load(options.scenario);
+    require_ideal_sensor(scenario);
     controllers = select(scenario, {"antsmc", "ntsmc", "smc"});
     if (!(options.boundary_layer > 0.0) || !std::isfinite(options.boundary_layer)) {
       throw ScenarioError("--boundary-layer " + format_double(options.boundary_layer) +

@@ -601,8 +601,17 @@ Study parse_study(const std::string& text, const std::string& source_name,
       fail(src, at, path, std::string("the value ") + value + " does not apply: " + e.what());
     }
   };
+  // The sensor block is parsed and validated, but simulate() does not use it yet
+  // (docs/sensors.md): a study must not vary what the runs ignore. Remove when it is wired in.
+  constexpr const char* kSensorNotSimulated =
+      "the sensor is not simulated yet (docs/sensors.md); allowed: the ideal sensor";
+  if (!study.base.loop.sensor.ideal()) {
+    throw StudyError(
+        src + ": sensor: a non-ideal sensor in the base scenario or set: " + kSensorNotSimulated);
+  }
   const auto check_key = [&](const YAML::Node& at, const std::string& path,
                              const std::string& key) {
+    if (key == "sensor" || key.rfind("sensor.", 0) == 0) fail(src, at, path, kSensorNotSimulated);
     std::string why;
     const YAML::Node node = lookup(resolved, key, why);
     if (!why.empty()) fail(src, at, path, why);

@@ -213,6 +213,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "sensor:\n  rate_hz: 300\n",
                  "",
                  {"s.yaml:2:", "sensor.rate_hz", "simulation.step", "312.5"}},
+        BadInput{"sensor_not_simulated_yet",
+                 "",
+                 "run --set sensor.noise_std=0.01",
+                 {"sensor: a non-ideal sensor is not simulated yet", "docs/sensors.md"}},
         BadInput{"no_subcommand", "", "", {"subcommand"}}),
     [](const auto& test_info) { return test_info.param.name; });
 

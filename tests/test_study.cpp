@@ -191,6 +191,20 @@ TEST(StudyFile, BadFilesAreRejectedWithLocationKeyAndAllowedRange) {
             std::string::npos);
 }
 
+// Until simulate() uses the sensor (docs/sensors.md), a study may not vary or set it.
+TEST(StudyFile, SensorIsRefusedUntilItIsSimulated) {
+  EXPECT_EQ(error_of("vary:\n  sensor.noise_std: {uniform: [0, 0.01]}\n"),
+            "study.yaml:2:3: vary.sensor.noise_std: the sensor is not simulated yet "
+            "(docs/sensors.md); allowed: the ideal sensor");
+  EXPECT_EQ(error_of("sweep:\n  sensor.latency: {values: [0, 0.01]}\n"),
+            "study.yaml:2:3: sweep.sensor.latency: the sensor is not simulated yet "
+            "(docs/sensors.md); allowed: the ideal sensor");
+  EXPECT_EQ(error_of("set: [sensor.bias=0.1]\n"),
+            "study.yaml: sensor: a non-ideal sensor in the base scenario or set: the sensor is "
+            "not simulated yet (docs/sensors.md); allowed: the ideal sensor");
+  EXPECT_EQ(error_of("set: [sensor.seed=5]\n"), "(no error)");  // a seed alone changes nothing
+}
+
 TEST(StudyRuns, InvalidAndDivergingSamplesAreRecordedNotThrown) {
   // divergence_limit 0.3 stops the run at the first step (the observer filter starts at -0.31);
   // a settling time beyond the duration is an invalid scenario.
