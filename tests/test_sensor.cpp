@@ -187,11 +187,13 @@ TEST(Sensor, SampleJReadsTheSameWhateverTheStepAndTheTrajectory) {
     ASSERT_EQ(coarse.delivered_sample(), j);
     ASSERT_TRUE(bitwise_equal(coarse.measurement(), fine.measurement())) << "sample " << j;
   }
-  // The noise does not depend on the true position: eta + n_j for any eta.
+  // The noise does not depend on the true position: eta + n_j for any eta (to rounding: the
+  // compiler may fuse eta + noise_std n_j into one multiply-add).
   const Vec4 eta(1.0, -2.0, 3.0, 0.5);
   for (std::int64_t j = 0; j < 100; ++j) {
     const Vec4 noise = coarse.reading(j, Vec4::Zero());
-    ASSERT_TRUE(bitwise_equal(coarse.reading(j, eta), eta + noise)) << "sample " << j;
+    const Vec4 m = coarse.reading(j, eta);
+    for (int i = 0; i < kDof; ++i) ASSERT_NEAR(m[i], eta[i] + noise[i], 4e-15) << "sample " << j;
   }
 }
 
