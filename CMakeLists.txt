@@ -32,7 +32,9 @@ add_library(rovsmc
   src/observer.cpp
   src/output_file.cpp
   src/presets.cpp
+  src/random.cpp
   src/scenario.cpp
+  src/sensor.cpp
   src/signals.cpp
   src/simulation.cpp
   src/study.cpp
