@@ -9,6 +9,7 @@ option(ROVSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(ROVSMC_WITH_MPI AUTO CACHE STRING
   "MPI mode of `rovsmc study` (Open MPI): AUTO (if found), ON (required) or OFF")
 set_property(CACHE ROVSMC_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+option(ROVSMC_BUILD_BENCHMARKS "Build the Google Benchmark timings in bench/ (target bench runs them)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -116,3 +117,6 @@ if(ROVSMC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+if(ROVSMC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
