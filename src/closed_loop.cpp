@@ -17,8 +17,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopParameters& p)
       plant_(p.plant),
       nominal_(scaled(p.plant, p.nominal_scale)),
       thrusters_(p.thrusters),
-      observer_(nominal_, p.controller.observer),
-      law_(nominal_, p.controller.law),
+      controller_(nominal_, thrusters_, p.controller),
       reference_(p.reference),
       disturbance_(p.disturbance) {}
 
@@ -27,12 +26,7 @@ ClosedLoopState ClosedLoop::initial_state(const InitialConditions& initial) cons
   s.eta() = initial.eta;
   s.nu() = initial.nu;
   s.thrust().setZero();
-  const ObserverState o = observer_.initial_state(initial.eta_hat, initial.nu_hat);
-  s.eta_hat() = o.eta_hat;
-  s.nu_hat() = o.nu_hat;
-  s.filter() = o.z;
-  s.gamma2() = o.gamma2;
-  s.switching_gain() = parameters_.controller.law.gain.initial;
+  s.controller() = controller_.initial_state(initial.eta_hat, initial.nu_hat).x;
   return s;
 }
 
@@ -50,39 +44,59 @@ void ClosedLoop::derivative(double t, const ClosedLoopState& x, ClosedLoopState&
 
 void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x,
                             ClosedLoopState& dx, ClosedLoopOutputs& out) const {
-  // Heading: the true one for the plant; the observer and controller see it measured (exact).
+  // The paper: the observer and the controller see the true position, exactly, so the
+  // measured heading's cosine and sine are the plant's.
   const double psi = x.eta()[3];
   const double c = std::cos(psi);
   const double s = std::sin(psi);
+  derivative(signals, x, c, s, PositionMeasurement{x.eta(), c, s}, dx, out);
+}
 
-  // Controller: eta_hat, nu_hat and the reference give tau; allocation gives f_cmd.
-  ControlOutput control;
-  law_.evaluate(x.eta_hat(), x.nu_hat(), c, s, signals.reference, x.switching_gain(), control);
+void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x,
+                            const PositionMeasurement& measured, ClosedLoopState& dx,
+                            ClosedLoopOutputs& out) const {
+  const double psi = x.eta()[3];
+  derivative(signals, x, std::cos(psi), std::sin(psi), measured, dx, out);
+}
+
+void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x, double c,
+                            double s, const PositionMeasurement& measured, ClosedLoopState& dx,
+                            ClosedLoopOutputs& out) const {
+  // Controller: eta_hat, nu_hat, the measured heading and the reference give tau, s and f_cmd.
+  const ControllerState state{x.controller()};
+  ControllerOutput control;
+  controller_.output(state, measured.cos_psi, measured.sin_psi, signals.reference, control);
   out.reference = signals.reference.value;
   out.tau = control.tau;
   out.sliding_variable = control.sliding_variable;
-  out.command = thrusters_.allocate(control.tau);
+  out.command = control.command;
 
-  // Plant, body frame, with the earth-fixed disturbance rotated in.
+  // Plant, driven by the command just computed.
+  plant_derivative(signals, x, c, s, out.command, dx);
+
+  // Observer (driven by the measured position and the force it believes is applied) and K.
+  ControllerState rate;
+  controller_.derivative(state, controller_.inputs(measured, out.command, control.sliding_variable),
+                         rate);
+  dx.controller() = rate.x;
+}
+
+void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
+                                  const Vec5& command, ClosedLoopState& dx) const {
+  const double psi = x.eta()[3];
+  plant_derivative(signals, x, std::cos(psi), std::sin(psi), command, dx);
+  dx.controller().setZero();
+}
+
+void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x, double c,
+                                  double s, const Vec5& command, ClosedLoopState& dx) const {
+  // Body frame, with the earth-fixed disturbance rotated in by the true heading.
   const Vec4 nu = x.nu();
   const Vec4 thrust_force = thrusters_.body_force(x.thrust());
   const Vec4 disturbance = rotate_transposed(c, s, signals.disturbance);
   dx.eta() = rotate(c, s, nu);
   dx.nu() = plant_.acceleration(nu, thrust_force + disturbance);
-  dx.thrust() = thrusters_.lag_derivative(x.thrust(), out.command);
-
-  // Observer, driven by the measured position and the force it believes is applied.
-  const ObserverState o{x.eta_hat(), x.nu_hat(), x.filter(), x.gamma2()};
-  ObserverState o_rate;
-  observer_.derivative(o, x.eta(), c, s, thrusters_.body_force(out.command), o_rate);
-  dx.eta_hat() = o_rate.eta_hat;
-  dx.nu_hat() = o_rate.nu_hat;
-  dx.filter() = o_rate.z;
-  dx.gamma2() = o_rate.gamma2;
-
-  // Switching gain of the law (zero rate when fixed).
-  dx.switching_gain() =
-      parameters_.controller.law.gain.derivative(x.switching_gain(), control.sliding_variable);
+  dx.thrust() = thrusters_.lag_derivative(x.thrust(), command);
 }
 
 }  // namespace rovsmc

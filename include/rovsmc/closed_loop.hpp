@@ -1,6 +1,8 @@
 // The whole output-feedback closed loop of Section IV as one ODE: plant (eta, nu), thruster
 // forces f, observer (eta_hat, nu_hat, z, gamma2) and the switching gain K. The controller and
-// the allocation are evaluated inside every call (a continuous-time controller).
+// the allocation (one OutputFeedbackLaw, output_feedback.hpp) are evaluated inside every call
+// (a continuous-time controller). For a sampled-data controller the plant alone is integrated
+// here (plant_derivative) and the controller is the kernel of controller.hpp.
 //
 //   plant:      eta_dot = J nu,  M nu_dot = B f + J^T d(t) - C(nu) nu - D(nu) nu - g
 //   thrusters:  f_dot = (f_cmd - f) / T_thr,   f_cmd = clamp(B+ tau)
@@ -12,6 +14,7 @@
 
 #include "rovsmc/control_law.hpp"
 #include "rovsmc/observer.hpp"
+#include "rovsmc/output_feedback.hpp"
 #include "rovsmc/presets.hpp"
 #include "rovsmc/signals.hpp"
 #include "rovsmc/thrusters.hpp"
@@ -57,6 +60,9 @@ struct ClosedLoopState {
   auto gamma2() const { return x.segment<4>(kGamma2); }
   auto switching_gain() { return x.segment<4>(kGain); }  ///< K in use
   auto switching_gain() const { return x.segment<4>(kGain); }
+  /// eta_hat, nu_hat, z, gamma2 and K: the controller's 20 states, contiguous.
+  auto controller() { return x.segment<kControllerStateSize>(kEtaHat); }
+  auto controller() const { return x.segment<kControllerStateSize>(kEtaHat); }
 };
 
 /// Human-readable name of state component i ("eta.x", "nu_hat.r", "thrust.u3", ...).
@@ -107,8 +113,10 @@ class ClosedLoop {
   const VehicleModel& plant() const { return plant_; }
   const VehicleModel& nominal_model() const { return nominal_; }
   const Thrusters& thrusters() const { return thrusters_; }
-  const Observer& observer() const { return observer_; }
-  const ControlLaw& control_law() const { return law_; }
+  const Observer& observer() const { return controller_.observer(); }
+  const ControlLaw& control_law() const { return controller_.control_law(); }
+  /// The controller the loop evaluates: observer, law, gain law and allocation.
+  const OutputFeedbackLaw& controller() const { return controller_; }
   const SineSignal& reference() const { return reference_; }
   const SineSignal& disturbance() const { return disturbance_; }
 
@@ -125,16 +133,32 @@ class ClosedLoop {
   /// numbers as derivative(t, x, dx, outputs), bit for bit.
   void derivative(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
                   ClosedLoopOutputs& outputs) const;
+  /// The same with the position the controller sees given: `measured` instead of the true
+  /// eta (the sensor hook; the overloads above pass the true eta exactly). The plant keeps
+  /// the true heading; the observer and the law use the measured one.
+  void derivative(const TimeSignals& signals, const ClosedLoopState& x,
+                  const PositionMeasurement& measured, ClosedLoopState& dx,
+                  ClosedLoopOutputs& outputs) const;
+
+  /// The plant alone, eta, nu and f, driven by a held thruster command `command` (a
+  /// sampled-data controller): the controller's 20 rates are zero, its states constant between
+  /// samples. The same plant equations as derivative(), bit for bit.
+  void plant_derivative(const TimeSignals& signals, const ClosedLoopState& x, const Vec5& command,
+                        ClosedLoopState& dx) const;
 
  private:
   ClosedLoopParameters parameters_;
   VehicleModel plant_;
   VehicleModel nominal_;
   Thrusters thrusters_;
-  Observer observer_;
-  ControlLaw law_;
+  OutputFeedbackLaw controller_;
   SineSignal reference_;
   SineSignal disturbance_;
+  void derivative(const TimeSignals& signals, const ClosedLoopState& x, double cos_psi,
+                  double sin_psi, const PositionMeasurement& measured, ClosedLoopState& dx,
+                  ClosedLoopOutputs& outputs) const;
+  void plant_derivative(const TimeSignals& signals, const ClosedLoopState& x, double cos_psi,
+                        double sin_psi, const Vec5& command, ClosedLoopState& dx) const;
 };
 
 }  // namespace rovsmc

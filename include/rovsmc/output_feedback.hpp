@@ -1,0 +1,146 @@
+// The output-feedback controller as one component: the observer (eqs. 36/62), the control law
+// (eqs. 37-41, 63-65), its switching-gain law (eq. 40) and the allocation (eq. 7), with their
+// 20 states (eta_hat, nu_hat, z, gamma2, K). Both the continuous closed loop (closed_loop.hpp,
+// evaluated in every RK4 stage) and the sampled-data kernel (controller.hpp, integrated over a
+// control period with the measurement and the command held) call these same functions: there
+// is one copy of the controller's math.
+//
+//   output:     s, tau = law(eta_hat, nu_hat, psi_m, eta_d, K),  f_cmd = clamp(B+ tau)
+//   derivative: observer(eta_hat, nu_hat, z, gamma2; y, psi_m, tau_obs = B f_applied),
+//               K_dot = p (-eps K + |s|)
+//
+// y is the measured position and psi_m = y_4 its heading: every rotation J(psi) inside the
+// controller uses the measured heading, never the true one.
+#pragma once
+
+#include <cmath>
+
+#include "rovsmc/control_law.hpp"
+#include "rovsmc/observer.hpp"
+#include "rovsmc/presets.hpp"
+#include "rovsmc/signals.hpp"
+#include "rovsmc/thrusters.hpp"
+#include "rovsmc/vehicle.hpp"
+
+namespace rovsmc {
+
+/// Number of states of the controller: eta_hat, nu_hat, z, gamma2, K.
+inline constexpr int kControllerStateSize = 20;
+
+/// The controller's evolving quantities as one vector with named views (the same order as
+/// components 13-32 of ClosedLoopState). Plain value.
+struct ControllerState {
+  using Vector = Eigen::Matrix<double, kControllerStateSize, 1>;
+  static constexpr int kEtaHat = 0, kNuHat = 4, kFilter = 8, kGamma2 = 12, kGain = 16;
+
+  Vector x = Vector::Zero();
+
+  auto eta_hat() { return x.segment<4>(kEtaHat); }  ///< estimated position, earth [m, rad]
+  auto eta_hat() const { return x.segment<4>(kEtaHat); }
+  auto nu_hat() { return x.segment<4>(kNuHat); }  ///< estimated velocity, body [m/s, rad/s]
+  auto nu_hat() const { return x.segment<4>(kNuHat); }
+  auto filter() { return x.segment<4>(kFilter); }  ///< z, the equivalent injection [m/s]
+  auto filter() const { return x.segment<4>(kFilter); }
+  auto gamma2() { return x.segment<4>(kGamma2); }  ///< observer gain in use [N, N m]
+  auto gamma2() const { return x.segment<4>(kGamma2); }
+  auto switching_gain() { return x.segment<4>(kGain); }  ///< K in use [m/s^2, rad/s^2]
+  auto switching_gain() const { return x.segment<4>(kGain); }
+};
+
+/// A position measurement with the cosine and sine of its heading, computed once.
+struct PositionMeasurement {
+  Vec4 eta = Vec4::Zero();  ///< measured earth-fixed position y [m, rad]
+  double cos_psi = 1.0;     ///< cos(y_4)
+  double sin_psi = 0.0;     ///< sin(y_4)
+
+  static PositionMeasurement of(const Vec4& eta) {
+    return {eta, std::cos(eta[3]), std::sin(eta[3])};
+  }
+};
+
+/// What the controller computes at one instant.
+struct ControllerOutput {
+  Vec4 tau = Vec4::Zero();               ///< commanded body force/moment [N, N m]
+  Vec5 command = Vec5::Zero();           ///< f_cmd = clamp(B+ tau) [N]
+  Vec4 sliding_variable = Vec4::Zero();  ///< s
+};
+
+/// The inputs of the controller's right-hand side besides its state. Constant over a control
+/// period in the sampled-data kernel, so it is formed once per period there.
+struct ControllerInputs {
+  PositionMeasurement measured;          ///< y and its heading
+  Vec4 observer_force = Vec4::Zero();    ///< tau_obs = B f_cmd of the applied command [N, N m]
+  Vec4 sliding_variable = Vec4::Zero();  ///< s that drives the adaptive K (eq. 40)
+};
+
+/// Observer + law + gain law + allocation. Immutable; holds the nominal model and the
+/// thruster configuration. Inline, so that the closed loop's right-hand side stays one
+/// optimizable function (no virtual calls).
+class OutputFeedbackLaw {
+ public:
+  OutputFeedbackLaw(const VehicleModel& nominal_model, const Thrusters& thrusters,
+                    const ControllerParameters& parameters)
+      : parameters_(parameters),
+        thrusters_(thrusters),
+        observer_(nominal_model, parameters.observer),
+        law_(nominal_model, parameters.law) {}
+
+  const ControllerParameters& parameters() const { return parameters_; }
+  const Thrusters& thrusters() const { return thrusters_; }
+  const Observer& observer() const { return observer_; }
+  const ControlLaw& control_law() const { return law_; }
+
+  /// eta_hat, nu_hat given; z = 0; gamma2 and K at their laws' initial values.
+  ControllerState initial_state(const Vec4& eta_hat, const Vec4& nu_hat) const {
+    const ObserverState o = observer_.initial_state(eta_hat, nu_hat);
+    ControllerState s;
+    s.eta_hat() = o.eta_hat;
+    s.nu_hat() = o.nu_hat;
+    s.filter() = o.z;
+    s.gamma2() = o.gamma2;
+    s.switching_gain() = parameters_.law.gain.initial;
+    return s;
+  }
+
+  /// tau, s (eqs. 37-41) and f_cmd = clamp(B+ tau) (eq. 7) at `state`, with the measured
+  /// heading's cosine and sine and the reference sample eta_d, eta_d_dot, eta_d_ddot.
+  void output(const ControllerState& state, double cos_psi, double sin_psi,
+              const SignalSample& reference, ControllerOutput& out) const {
+    ControlOutput control;
+    law_.evaluate(state.eta_hat(), state.nu_hat(), cos_psi, sin_psi, reference,
+                  state.switching_gain(), control);
+    out.tau = control.tau;
+    out.sliding_variable = control.sliding_variable;
+    out.command = thrusters_.allocate(control.tau);
+  }
+
+  /// The inputs of derivative(): y, the command applied (what the observer believes the
+  /// thrusters were asked for) and the sliding variable driving K.
+  ControllerInputs inputs(const PositionMeasurement& measured, const Vec5& applied_command,
+                          const Vec4& sliding_variable) const {
+    return {measured, thrusters_.body_force(applied_command), sliding_variable};
+  }
+
+  /// d/dt of the controller state: observer (eqs. 36/62) and K (eq. 40; zero when fixed).
+  void derivative(const ControllerState& state, const ControllerInputs& in,
+                  ControllerState& rate) const {
+    const ObserverState o{state.eta_hat(), state.nu_hat(), state.filter(), state.gamma2()};
+    ObserverState o_rate;
+    observer_.derivative(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,
+                         in.observer_force, o_rate);
+    rate.eta_hat() = o_rate.eta_hat;
+    rate.nu_hat() = o_rate.nu_hat;
+    rate.filter() = o_rate.z;
+    rate.gamma2() = o_rate.gamma2;
+    rate.switching_gain() =
+        parameters_.law.gain.derivative(state.switching_gain(), in.sliding_variable);
+  }
+
+ private:
+  ControllerParameters parameters_;
+  Thrusters thrusters_;
+  Observer observer_;
+  ControlLaw law_;
+};
+
+}  // namespace rovsmc
