@@ -18,9 +18,12 @@
 
 namespace rovsmc {
 
+/// Defaults are Table II's ANTSMC observer (the ASMO, eq. 36), as for ControlLawParameters, so
+/// that a default ControllerParameters is antsmc_preset().
 struct ObserverParameters {
-  Vec4 gamma1 = Vec4::Constant(8.0);                     ///< position injection gain [m/s, rad/s]
-  GainLaw gamma2 = GainLaw::fixed(Vec4::Constant(3.0));  ///< velocity injection gain [N, N m]
+  Vec4 gamma1 = Vec4::Constant(8.0);  ///< position injection gain [m/s, rad/s]
+  /// Velocity injection gain [N, N m]: adapted, p0 = 9, eps0 = 0.05, gamma2_hat(0) = 0.
+  GainLaw gamma2 = GainLaw::adapted(Vec4::Constant(9.0), Vec4::Constant(0.05), Vec4::Zero());
   double filter_time_constant = 0.005;  ///< T_f of the equivalent-injection filter [s]
 };
 
