@@ -26,6 +26,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(rovsmc
   src/closed_loop.cpp
   src/control_law.cpp
+  src/controller.cpp
   src/csv_log.cpp
   src/metrics.cpp
   src/metrics_json.cpp

@@ -1,0 +1,98 @@
+// The deployable sampled-data controller: the paper's observer and control law (the same
+// OutputFeedbackLaw the simulation evaluates) run once per control period T on a sampled
+// position measurement, as a vehicle's main loop would call them.
+//
+// Timing of update k, at t_k = t_(k-1) + T, with the measurement y_k taken at t_k:
+//
+//   1. integrate the controller state xi = (eta_hat, nu_hat, z, gamma2, K) over
+//      [t_(k-1), t_k] with N RK4 sub-steps of h = T / N, everything else held (ZOH):
+//        xi_dot = F(xi; y_k, psi_m = (y_k)_4, tau_obs = B f_(k-1), s_(k-1))
+//      (observer eqs. 36/62 driven by the latest measurement and the command that was applied
+//      over the interval; K_dot = p (-eps K + |s_(k-1)|), eq. 40, driven by the sliding
+//      variable of the previous output, which was held with it);
+//   2. output at t_k from the updated estimate and the reference sample r_k:
+//        s_k, tau_k = law(eta_hat(t_k), nu_hat(t_k), psi_m, r_k, K(t_k))   (eqs. 37-41)
+//        f_k = clamp(B+ tau_k)                                             (eq. 7)
+//      f_k is to be applied, and held, until the next update.
+//
+// The first update after reset() has no interval behind it: it skips step 1 and computes the
+// output from the reset estimate. Every later update integrates over exactly T, whatever `t`
+// says (a late call is not compensated; `t` is reported back in the result).
+//
+// update() is real-time safe: no heap allocation, no exceptions, no I/O. The configuration is
+// validated once, in the constructor.
+#pragma once
+
+#include "rovsmc/output_feedback.hpp"
+
+namespace rovsmc {
+
+/// Everything the kernel needs. Defaults: the paper's nominal model (0.8 x Table I), Table I's
+/// thrusters, ANTSMC (Table II), 100 Hz with 50 sub-steps (h = 0.2 ms, the paper's step).
+struct ControllerKernelParameters {
+  /// The model the observer and the law use (M0, C0, D0, g0).
+  VehicleParameters nominal_vehicle = scaled(VehicleParameters{}, 0.8);
+  ThrusterParameters thrusters;  ///< allocation B+, limits (the lag is not used here)
+  ControllerParameters controller = antsmc_preset();
+  double period = 0.01;  ///< T, the control period [s], > 0
+  int substeps = 50;     ///< N, RK4 sub-steps per period, 1 ... 100000, with T / N <= T_f
+};
+
+/// Throws std::invalid_argument naming the first invalid field, its value and the allowed
+/// range, e.g. "ControllerKernelParameters.period: -1 is out of range; allowed: period > 0".
+void validate(const ControllerKernelParameters& parameters);
+
+/// The result of one update: what to apply and what the controller believes.
+struct ControllerKernelResult {
+  double time = 0.0;                     ///< t_k given to update() [s]
+  Vec5 command = Vec5::Zero();           ///< f_k, thruster commands to apply and hold [N]
+  Vec4 tau = Vec4::Zero();               ///< tau_k, before allocation [N, N m]
+  Vec4 eta_hat = Vec4::Zero();           ///< estimate at t_k, earth-fixed [m, rad]
+  Vec4 nu_hat = Vec4::Zero();            ///< estimate at t_k, body-fixed [m/s, rad/s]
+  Vec4 sliding_variable = Vec4::Zero();  ///< s_k
+  Vec4 switching_gain = Vec4::Zero();    ///< K (K_hat when adapted) [m/s^2, rad/s^2]
+  Vec4 gamma2 = Vec4::Zero();            ///< observer gain gamma2 (gamma2_hat) [N, N m]
+};
+
+/// The observer-based controller as a sampled-data component. Owns its state; not
+/// thread-safe (one instance per vehicle), cheap to copy.
+class OutputFeedbackController {
+ public:
+  /// Validates `parameters` (see validate()); throws std::invalid_argument. Starts reset to
+  /// eta_hat = nu_hat = 0.
+  explicit OutputFeedbackController(const ControllerKernelParameters& parameters = {});
+
+  const ControllerKernelParameters& parameters() const { return parameters_; }
+  /// The controller's equations, shared with the continuous simulation.
+  const OutputFeedbackLaw& law() const { return law_; }
+
+  /// Back to the start: estimate (eta_hat0, nu_hat0), z = 0, gamma2 and K at their laws'
+  /// initial values, nothing held; the next update() is a first one.
+  void reset(const Vec4& eta_hat0, const Vec4& nu_hat0) noexcept;
+
+  /// One control period (see the header comment). `reference`: eta_d, eta_d_dot, eta_d_ddot
+  /// at t_k, from any source (SignalSample is three plain 4-vectors).
+  const ControllerKernelResult& update(double t, const Vec4& measured_eta,
+                                       const SignalSample& reference) noexcept;
+  /// The same, with the reference's three vectors given apart (a vehicle's own guidance).
+  const ControllerKernelResult& update(double t, const Vec4& measured_eta, const Vec4& eta_d,
+                                       const Vec4& eta_d_dot, const Vec4& eta_d_ddot) noexcept;
+
+  /// The controller state after the latest update (or reset).
+  const ControllerState& state() const { return state_; }
+  /// The latest result (zero before the first update).
+  const ControllerKernelResult& result() const { return result_; }
+  /// Number of updates since the last reset.
+  long long updates() const { return updates_; }
+
+ private:
+  ControllerKernelParameters parameters_;
+  OutputFeedbackLaw law_;
+  double substep_;  // h = T / N [s]
+  ControllerState state_;
+  ControllerOutput held_;  // the previous output: f_(k-1) and s_(k-1)
+  ControllerKernelResult result_;
+  long long updates_ = 0;
+};
+
+}  // namespace rovsmc
