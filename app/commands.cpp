@@ -92,10 +92,11 @@ bool stderr_is_terminal() {
 // Simulates one controller, streaming its CSV to `csv_path`. On a numerical failure the rows
 // so far are kept as NAME.partial.csv and the failure is reported.
 RunRecord run_one(const Scenario& scenario, const std::string& name,
-                  const ControllerParameters& controller, const std::string& csv_path,
-                  const std::string& progress_label, bool quiet) {
+                  const ControllerParameters& controller, const ControllerSampling& sampling,
+                  const std::string& csv_path, const std::string& progress_label, bool quiet) {
   ClosedLoopParameters parameters = scenario.loop;
   parameters.controller = controller;
+  parameters.sampling = sampling;
   const ClosedLoop loop(parameters);
   const auto start = std::chrono::steady_clock::now();
   CsvLog csv(csv_path);
@@ -170,8 +171,8 @@ int run_command(const RunOptions& options) {
       const NamedController& c = *controllers[i];
       const std::string label =
           "[" + std::to_string(i + 1) + "/" + std::to_string(controllers.size()) + "] " + c.name;
-      records.push_back(run_one(scenario, c.name, c.parameters, (dir / (c.name + ".csv")).string(),
-                                label, options.quiet));
+      records.push_back(run_one(scenario, c.name, c.parameters, c.sampling,
+                                (dir / (c.name + ".csv")).string(), label, options.quiet));
     }
     const std::string metrics_path = (dir / "metrics.json").string();
     write_file_atomically(
@@ -219,8 +220,8 @@ int paper_command(const PaperOptions& options) {
           name += "_bl";
         }
         const std::string label = "[" + std::to_string(++index) + "/6] " + name;
-        records.push_back(run_one(scenario, name, parameters, (data / (name + ".csv")).string(),
-                                  label, options.quiet));
+        records.push_back(run_one(scenario, name, parameters, c->sampling,
+                                  (data / (name + ".csv")).string(), label, options.quiet));
       }
     }
     write_file_atomically((dir / "metrics.json").string(),

@@ -102,6 +102,8 @@ initial:
 # Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc`, which
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
 # (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).
+# A controller runs continuously, as in the paper, unless it has `rate_hz: R` (sampled at R Hz,
+# its command held between samples; optional `substeps: N`, see docs/kernel.md).
 controllers:
   antsmc:                           # ASMO (eq. 36) + adaptive NTSMC law (eqs. 37-41)
     observer:
@@ -508,6 +510,8 @@ constexpr Rule kDamping{[](double v) { return v <= 0.0; },
 constexpr Rule kAlpha{[](double v) { return v == 1.0 || (v > 1.0 && v < 2.0); },
                       "1 (SMC) or 1 < alpha < 2 (a terminal surface needs alpha inside (1, 2))"};
 constexpr Rule kPhi{[](double v) { return v > 0.0 && v < 1.0; }, "0 < phi < 1"};
+constexpr Rule kSubsteps{[](double v) { return v >= 1.0 && v <= 100000.0 && v == std::floor(v); },
+                         "an integer, 1 <= substeps <= 100000"};
 constexpr Rule kAngle{[](double v) { return v > 0.0 && v < 90.0; }, "0 < angle_deg < 90"};
 
 // The key's own name in a path: "controllers.antsmc.law.alpha[2]" -> "alpha".
@@ -547,7 +551,8 @@ constexpr std::array<std::string_view, 6> kThrusterKeys = {
 constexpr std::array<std::string_view, 4> kSineKeys = {"amplitude", "frequency_hz", "phase",
                                                        "offset"};
 constexpr std::array<std::string_view, 4> kInitialKeys = {"eta", "nu", "eta_hat", "nu_hat"};
-constexpr std::array<std::string_view, 3> kControllerKeys = {"preset", "observer", "law"};
+constexpr std::array<std::string_view, 5> kControllerKeys = {"preset", "observer", "law", "rate_hz",
+                                                             "substeps"};
 constexpr std::array<std::string_view, 3> kObserverKeys = {"gamma1", "gamma2",
                                                            "filter_time_constant"};
 constexpr std::array<std::string_view, 7> kLawKeys = {"alpha", "beta",           "k1",  "k2",
@@ -684,6 +689,7 @@ class Reader {
   void check_multiple(std::string_view path, double value, double step) const;
   void check_vehicle(const ClosedLoopParameters& loop) const;
   void check_time_constants(const Scenario& s) const;
+  void check_sampling(const Scenario& s) const;
 
   std::string_view source_;
   // Where each scalar that takes part in a relation came from, by key path.
@@ -705,6 +711,7 @@ Scenario Reader::scenario(const Tree& root) {
   check_simulation(s.simulation);
   check_vehicle(s.loop);
   check_time_constants(s);
+  check_sampling(s);
   return s;
 }
 
@@ -874,6 +881,18 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
       read_gain(lw.find("gain"), lp + ".gain", [&](std::string_view missing) -> const GainLaw& {
         return preset_for("law.gain" + std::string(missing)).law.gain;
       });
+
+  // Sampled-data controller (absent: continuous, as in the paper).
+  read(node, "rate_hz", path, c.sampling.rate_hz, kPositive);
+  if (const Tree* n = node.find("substeps")) {
+    const std::string p = path + ".substeps";
+    if (!node.find("rate_hz")) {
+      fail(n->origin, p, "substeps is given without rate_hz (a continuous controller has none)",
+           "substeps only with rate_hz");
+    }
+    c.sampling.substeps = static_cast<int>(number(*n, p, kSubsteps));
+    origins_[p] = n->origin;
+  }
   return c;
 }
 
@@ -1050,6 +1069,47 @@ void Reader::check_time_constants(const Scenario& s) const {
   }
 }
 
+// A sampled controller's period 1 / rate_hz is a whole number of simulation steps, and its
+// kernel's RK4 sub-step resolves the equivalent-injection filter (as the plant step must).
+void Reader::check_sampling(const Scenario& s) const {
+  const double h = s.simulation.step;
+  for (const NamedController& c : s.controllers) {
+    if (!c.sampling.sampled()) continue;
+    const std::string path = "controllers." + c.name + ".rate_hz";
+    const double rate = c.sampling.rate_hz;
+    const double n = 1.0 / (rate * h);  // steps per period
+    const double whole = std::round(n);
+    if (!(whole >= 1.0) || std::abs(n - whole) > 1e-9 * n) {
+      std::string nearest;
+      if (n < 1.0) {
+        nearest = rounded(1.0 / h);
+      } else {
+        const double slower = 1.0 / (std::ceil(n) * h);
+        const double faster = 1.0 / (std::floor(n) * h);
+        nearest = rounded(faster) + " or " + rounded(slower);
+      }
+      fail_relation({path, "simulation.step"}, path,
+                    number_text(rate) + " Hz has a period of " + rounded(n) +
+                        " steps of simulation.step = " + number_text(h),
+                    "1 / rate_hz an integer multiple of simulation.step (rate_hz <= " +
+                        rounded(1.0 / h) + "); nearest: " + nearest);
+    }
+    const int substeps = c.sampling.substeps > 0 ? c.sampling.substeps : static_cast<int>(whole);
+    const double substep = whole * h / substeps;
+    const double t_f = c.parameters.observer.filter_time_constant;
+    if (substep > t_f) {
+      const std::string sub_path = "controllers." + c.name + ".substeps";
+      fail_relation({sub_path, path, "controllers." + c.name + ".observer.filter_time_constant"},
+                    sub_path,
+                    std::to_string(substeps) + " sub-steps of the period " +
+                        number_text(whole * h) + " s are " + rounded(substep) +
+                        " s long, more than observer.filter_time_constant = " + number_text(t_f),
+                    "substeps >= period / filter_time_constant = " + rounded(whole * h / t_f) +
+                        " (the kernel's sub-step must resolve the filter)");
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Overrides: `KEY.PATH=VALUE` replaces or creates one node of the tree.
 
@@ -1202,7 +1262,8 @@ Scenario default_scenario() {
   s.loop.reference.frequency_hz = Vec4::Constant(0.05);
   s.loop.disturbance.amplitude = Vec4::Constant(0.1);  // d = 0.1 sin(0.2 pi t)
   s.loop.disturbance.frequency_hz = Vec4::Constant(0.1);
-  s.controllers = {{"antsmc", antsmc_preset()}, {"ntsmc", ntsmc_preset()}, {"smc", smc_preset()}};
+  s.controllers = {
+      {"antsmc", antsmc_preset(), {}}, {"ntsmc", ntsmc_preset(), {}}, {"smc", smc_preset(), {}}};
   return s;
 }
 
@@ -1306,6 +1367,14 @@ std::string to_yaml(const Scenario& s) {
     e.line(3, "phi", yaml_vec4(l.phi));
     e.line(3, "boundary_layer", yaml_vec4(l.boundary_layer));
     e.line(3, "gain", yaml_gain(l.gain));
+    if (c.sampling.sampled()) {  // continuous controllers have no rate_hz key
+      e.line(2, "rate_hz", number_text(c.sampling.rate_hz));
+      const int substeps =
+          c.sampling.substeps > 0
+              ? c.sampling.substeps
+              : static_cast<int>(std::llround(1.0 / (c.sampling.rate_hz * s.simulation.step)));
+      e.line(2, "substeps", std::to_string(substeps));
+    }
   }
   return e.take();
 }

@@ -1,8 +1,10 @@
 #include "rovsmc/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "rovsmc/controller.hpp"
 #include "rovsmc/rk4.hpp"
 
 namespace rovsmc {
@@ -36,10 +38,94 @@ int first_fault(const ClosedLoopState& x, double limit) {
   return -1;
 }
 
-}  // namespace
+// The two ways the controller runs, as policies of the one simulation loop below.
+//
+// sample(k, t, x): called before step k (and once at the end, k = n) with the state at t; may
+// update the controller's part of x. rhs(signals, x, dx, out): the closed loop's right-hand
+// side. final_outputs(signals, x, out): the outputs at the last instant.
 
-SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
-                          const SimulationSettings& settings, LogSink* sink) {
+// The paper's: the controller is part of the ODE, evaluated in every RK4 stage. (Sensor hook:
+// a measured position other than the true eta goes to loop.derivative(signals, x, measured,
+// dx, out).)
+class ContinuousController {
+ public:
+  explicit ContinuousController(const ClosedLoop& loop) : loop_(loop) {}
+  void sample(std::int64_t, double, ClosedLoopState&) {}
+  void rhs(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
+           ClosedLoopOutputs& out) const {
+    loop_.derivative(signals, x, dx, out);
+  }
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState& x,
+                     ClosedLoopOutputs& out) const {
+    ClosedLoopState dx;
+    loop_.derivative(signals, x, dx, out);
+  }
+
+ private:
+  const ClosedLoop& loop_;
+};
+
+// The kernel of controller.hpp, updated every `every` steps on the position measured at that
+// instant; between samples its command is held (zero-order hold) and only the plant moves.
+class SampledController {
+ public:
+  SampledController(const ClosedLoop& loop, const InitialConditions& initial, double step)
+      : loop_(loop),
+        every_(std::max<std::int64_t>(
+            1, std::llround(1.0 / (loop.parameters().sampling.rate_hz * step)))),
+        kernel_(kernel_parameters(loop, step, every_)) {
+    kernel_.reset(initial.eta_hat, initial.nu_hat);
+  }
+
+  void sample(std::int64_t k, double t, ClosedLoopState& x) {
+    if (k % every_ != 0) return;
+    TimeSignals signals;
+    loop_.time_signals(t, signals);
+    const ControllerKernelResult& r = kernel_.update(t, measured_position(t, x), signals.reference);
+    x.controller() = kernel_.state().x;
+    held_.tau = r.tau;
+    held_.command = r.command;
+    held_.sliding_variable = r.sliding_variable;
+  }
+  void rhs(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
+           ClosedLoopOutputs& out) const {
+    loop_.plant_derivative(signals, x, held_.command, dx);
+    out = held_;
+    out.reference = signals.reference.value;
+  }
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState&,
+                     ClosedLoopOutputs& out) const {
+    out = held_;
+    out.reference = signals.reference.value;
+  }
+
+ private:
+  // The sensor hook: the position the controller receives at sample time t. For now the true
+  // eta, exactly (as in the paper).
+  static Vec4 measured_position(double /*t*/, const ClosedLoopState& x) { return x.eta(); }
+
+  static ControllerKernelParameters kernel_parameters(const ClosedLoop& loop, double step,
+                                                      std::int64_t every) {
+    const ClosedLoopParameters& p = loop.parameters();
+    ControllerKernelParameters k;
+    k.nominal_vehicle = loop.nominal_model().parameters();
+    k.thrusters = p.thrusters;
+    k.controller = p.controller;
+    k.period = static_cast<double>(every) * step;  // exactly `every` plant steps
+    k.substeps = p.sampling.substeps > 0 ? p.sampling.substeps : static_cast<int>(every);
+    return k;
+  }
+
+  const ClosedLoop& loop_;
+  std::int64_t every_;
+  OutputFeedbackController kernel_;
+  ClosedLoopOutputs held_;
+};
+
+template <class Controller>
+SimulationResult run(const ClosedLoop& loop, Controller& controller,
+                     const InitialConditions& initial, const SimulationSettings& settings,
+                     LogSink* sink) {
   const double h = settings.step;
   const std::int64_t n = settings.steps();
   const std::int64_t log_every = settings.log_every();
@@ -62,12 +148,13 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
       loop.time_signals(t, signals);
       signals_time = t;
     }
-    loop.derivative(signals, state, rate, first_stage ? outputs : stage_outputs);
+    controller.rhs(signals, state, rate, first_stage ? outputs : stage_outputs);
     first_stage = false;
   };
 
   for (std::int64_t k = 0; k < n; ++k) {
     const double t = grid_time(k, h);
+    controller.sample(k, t, x);
     const ClosedLoopState x_k = x;
     first_stage = true;
     rk4_step(rhs, t, h, x, k1, k2, k3, k4, scratch);
@@ -86,13 +173,27 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
 
   // The last instant: outputs at the final state, logged and counted (no step follows it).
   const double t_end = grid_time(n, h);
-  loop.derivative(t_end, x, k1, outputs);
+  controller.sample(n, t_end, x);
+  loop.time_signals(t_end, signals);
+  controller.final_outputs(signals, x, outputs);
   metrics.add(t_end, x, outputs, 0.0);
   if (sink != nullptr && n % log_every == 0) sink->write({t_end, &x, &outputs});
   result.final_state = x;
   result.final_time = t_end;
   result.metrics = metrics.finish(x, t_end);
   return result;
+}
+
+}  // namespace
+
+SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
+                          const SimulationSettings& settings, LogSink* sink) {
+  if (loop.parameters().sampling.sampled()) {
+    SampledController controller(loop, initial, settings.step);
+    return run(loop, controller, initial, settings, sink);
+  }
+  ContinuousController controller(loop);
+  return run(loop, controller, initial, settings, sink);
 }
 
 }  // namespace rovsmc

@@ -825,6 +825,7 @@ StudyRun run_controller(const Scenario& scenario, std::int64_t sample, const std
   try {
     ClosedLoopParameters parameters = scenario.loop;
     parameters.controller = c->parameters;
+    parameters.sampling = c->sampling;
     const ClosedLoop loop(parameters);
     const SimulationResult result = simulate(loop, scenario.initial, scenario.simulation, sink);
     if (result.ok) {

@@ -68,6 +68,19 @@ struct ClosedLoopState {
 /// Human-readable name of state component i ("eta.x", "nu_hat.r", "thrust.u3", ...).
 const char* state_name(int i);
 
+/// How the controller runs in a simulation: continuous, as in the paper, or sampled-data.
+struct ControllerSampling {
+  /// 0: continuous (evaluated in every RK4 stage); > 0: the kernel of controller.hpp runs at
+  /// this rate, its command held between samples [Hz]. 1 / rate_hz must be an integer multiple
+  /// of the simulation step.
+  double rate_hz = 0.0;
+  /// RK4 sub-steps of the kernel per control period; 0: period / simulation step (the
+  /// observer integrated at the plant's step).
+  int substeps = 0;
+
+  bool sampled() const { return rate_hz > 0.0; }
+};
+
 /// Everything that defines one closed-loop simulation except its time grid. The defaults are
 /// Section IV's, with the ANTSMC controller.
 struct ClosedLoopParameters {
@@ -79,6 +92,7 @@ struct ClosedLoopParameters {
   /// d(t), earth-fixed [N, N m]; Section IV: 0.1 sin(0.2 pi t).
   SineParameters disturbance = uniform_sine(0.1, 0.1);
   ControllerParameters controller = antsmc_preset();
+  ControllerSampling sampling;  ///< continuous by default (the paper)
 };
 
 /// Initial values (Section IV: eta = -0.2, nu = 0, eta_hat = 0, nu_hat = -0.2).
