@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(rovsmc VERSION 0.1.0 LANGUAGES CXX
+project(rovsmc VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Output-feedback adaptive terminal sliding-mode control of a 4-DOF ROV")
 
 option(ROVSMC_BUILD_TESTS "Build the unit and integration tests" ON)
@@ -24,6 +24,7 @@ find_package(yaml-cpp REQUIRED)
 # ---------------------------------------------------------------------------------------------
 # Library
 add_library(rovsmc
+  src/c_api.cpp
   src/closed_loop.cpp
   src/control_law.cpp
   src/controller.cpp

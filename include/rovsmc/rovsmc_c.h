@@ -1,0 +1,93 @@
+/* C interface to the sampled-data controller kernel (rovsmc/controller.hpp).
+ *
+ * An opaque handle, plain double arrays (4-vectors in DOF order x, y, z, psi or u, v, w, r;
+ * 5-vectors in thruster order u1..u5), integer status codes and a caller-owned message buffer.
+ * No C++ exception crosses this boundary. rovsmc_controller_update() is real-time safe (no
+ * allocation, no I/O); create and destroy allocate and free the handle.
+ *
+ *   rovsmc_controller_config config;
+ *   rovsmc_controller_config_init(&config);          (ANTSMC, 100 Hz, 50 sub-steps)
+ *   config.period = 0.02;
+ *   rovsmc_controller* c = NULL;
+ *   char message[256];
+ *   if (rovsmc_controller_create(&config, &c, message, sizeof message) != ROVSMC_OK) ...
+ *   rovsmc_controller_reset(c, eta_hat0, nu_hat0);
+ *   every period: rovsmc_controller_update(c, t, y, eta_d, eta_d_dot, eta_d_ddot, &result);
+ *                 apply result.command[0..4] until the next update
+ *   rovsmc_controller_destroy(c);
+ */
+#ifndef ROVSMC_ROVSMC_C_H
+#define ROVSMC_ROVSMC_C_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Status codes of every function that can fail. */
+enum rovsmc_status {
+  ROVSMC_OK = 0,
+  ROVSMC_INVALID_ARGUMENT = 1, /**< a configuration value out of range (see the message) */
+  ROVSMC_NULL_POINTER = 2,     /**< a required pointer argument was NULL */
+  ROVSMC_OUT_OF_MEMORY = 3,    /**< the handle could not be allocated */
+  ROVSMC_INTERNAL_ERROR = 4    /**< anything else (a bug: please report it) */
+};
+
+/** The kernel's configuration: one of the paper's presets (Table II) on the paper's nominal
+ * model (Table I scaled by nominal_scale) and thrusters (Table I). */
+typedef struct rovsmc_controller_config {
+  const char* preset;    /**< "antsmc", "ntsmc" or "smc" */
+  double period;         /**< control period T [s], > 0 */
+  int substeps;          /**< RK4 sub-steps per period, 1..100000, with T / substeps <= 0.005 s */
+  double nominal_scale;  /**< nominal model = nominal_scale x Table I (paper: 0.8), > 0 */
+  double boundary_layer; /**< Delta of eq. (65) on every DOF; 0 switches with sgn(s) */
+  int saturate;          /**< non-zero: clamp commands to [-3.2, 1.6] N (Table I) */
+} rovsmc_controller_config;
+
+/** One update's result (see ControllerKernelResult). */
+typedef struct rovsmc_controller_result {
+  double time;                /**< t given to the update [s] */
+  double command[5];          /**< thruster commands to apply and hold [N] */
+  double tau[4];              /**< body force/moment before allocation [N, N m] */
+  double eta_hat[4];          /**< estimated position, earth-fixed [m, rad] */
+  double nu_hat[4];           /**< estimated velocity, body-fixed [m/s, rad/s] */
+  double sliding_variable[4]; /**< s */
+  double switching_gain[4];   /**< K (K_hat when adapted) */
+  double gamma2[4];           /**< observer gain gamma2 */
+} rovsmc_controller_result;
+
+/** Opaque handle. */
+typedef struct rovsmc_controller rovsmc_controller;
+
+/** The defaults: "antsmc", T = 0.01 s, 50 sub-steps, nominal_scale 0.8, no boundary layer,
+ * saturation on. */
+void rovsmc_controller_config_init(rovsmc_controller_config* config);
+
+/** Validates `config` and creates a controller reset to eta_hat = nu_hat = 0. On failure
+ * *out is NULL and, when `message` is not NULL, it receives a NUL-terminated explanation
+ * (truncated to message_size - 1 characters). */
+int rovsmc_controller_create(const rovsmc_controller_config* config, rovsmc_controller** out,
+                             char* message, size_t message_size);
+
+/** Frees the handle (NULL is allowed). */
+void rovsmc_controller_destroy(rovsmc_controller* controller);
+
+/** Back to the start with estimate (eta_hat0, nu_hat0) [4 each]. */
+int rovsmc_controller_reset(rovsmc_controller* controller, const double eta_hat0[4],
+                            const double nu_hat0[4]);
+
+/** One control period at time t with the measured position y [4] and the reference
+ * eta_d, eta_d_dot, eta_d_ddot [4 each]; writes *result. Real-time safe. */
+int rovsmc_controller_update(rovsmc_controller* controller, double t, const double measured_eta[4],
+                             const double eta_d[4], const double eta_d_dot[4],
+                             const double eta_d_ddot[4], rovsmc_controller_result* result);
+
+/** A static English name for a status code. */
+const char* rovsmc_status_string(int status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ROVSMC_ROVSMC_C_H */

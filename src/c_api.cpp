@@ -1,0 +1,158 @@
+// The C interface (rovsmc_c.h) over OutputFeedbackController. Every entry point catches
+// everything: no exception crosses into C.
+#include "rovsmc/rovsmc_c.h"
+
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <new>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "rovsmc/controller.hpp"
+
+struct rovsmc_controller {
+  rovsmc::OutputFeedbackController kernel;
+};
+
+namespace {
+
+void write_message(char* message, size_t size, const std::string& text) {
+  if (message == nullptr || size == 0) return;
+  const size_t n = text.size() < size - 1 ? text.size() : size - 1;
+  std::memcpy(message, text.data(), n);
+  message[n] = '\0';
+}
+
+rovsmc::Vec4 vec4(const double* v) {
+  return rovsmc::Vec4(v[0], v[1], v[2], v[3]);
+}
+
+void copy(const rovsmc::Vec4& v, double* out) {
+  for (int i = 0; i < rovsmc::kDof; ++i) out[i] = v[i];
+}
+
+// The C++ parameters a C configuration stands for.
+rovsmc::ControllerKernelParameters kernel_parameters_from_c(const rovsmc_controller_config& c) {
+  using namespace rovsmc;
+  const std::string name = c.preset == nullptr ? "" : c.preset;
+  const std::optional<ControllerParameters> p = preset(name);
+  if (!p) {
+    throw std::invalid_argument("rovsmc_controller_config.preset: '" + name +
+                                "' is not a preset; allowed: antsmc, ntsmc, smc");
+  }
+  if (!(c.nominal_scale > 0.0) || !std::isfinite(c.nominal_scale)) {
+    throw std::invalid_argument(
+        "rovsmc_controller_config.nominal_scale: " + std::to_string(c.nominal_scale) +
+        " is out of range; allowed: nominal_scale > 0");
+  }
+  ControllerKernelParameters k;
+  k.nominal_vehicle = scaled(VehicleParameters{}, c.nominal_scale);
+  k.thrusters.saturate = c.saturate != 0;
+  k.controller = *p;
+  k.controller.law.boundary_layer.setConstant(c.boundary_layer);
+  k.period = c.period;
+  k.substeps = c.substeps;
+  return k;
+}
+
+}  // namespace
+
+extern "C" {
+
+void rovsmc_controller_config_init(rovsmc_controller_config* config) {
+  if (config == nullptr) return;
+  const rovsmc::ControllerKernelParameters defaults;
+  config->preset = "antsmc";
+  config->period = defaults.period;
+  config->substeps = defaults.substeps;
+  config->nominal_scale = 0.8;
+  config->boundary_layer = 0.0;
+  config->saturate = 1;
+}
+
+int rovsmc_controller_create(const rovsmc_controller_config* config, rovsmc_controller** out,
+                             char* message, size_t message_size) {
+  write_message(message, message_size, "");
+  if (out == nullptr || config == nullptr) {
+    write_message(message, message_size, "config and out must not be NULL");
+    return ROVSMC_NULL_POINTER;
+  }
+  *out = nullptr;
+  try {
+    const rovsmc::ControllerKernelParameters p = kernel_parameters_from_c(*config);
+    rovsmc_controller* c =
+        new (std::nothrow) rovsmc_controller{rovsmc::OutputFeedbackController(p)};
+    if (c == nullptr) {
+      write_message(message, message_size, "out of memory");
+      return ROVSMC_OUT_OF_MEMORY;
+    }
+    *out = c;
+    return ROVSMC_OK;
+  } catch (const std::invalid_argument& e) {
+    write_message(message, message_size, e.what());
+    return ROVSMC_INVALID_ARGUMENT;
+  } catch (const std::bad_alloc&) {
+    write_message(message, message_size, "out of memory");
+    return ROVSMC_OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    write_message(message, message_size, e.what());
+    return ROVSMC_INTERNAL_ERROR;
+  } catch (...) {
+    write_message(message, message_size, "unknown error");
+    return ROVSMC_INTERNAL_ERROR;
+  }
+}
+
+void rovsmc_controller_destroy(rovsmc_controller* controller) {
+  delete controller;
+}
+
+int rovsmc_controller_reset(rovsmc_controller* controller, const double eta_hat0[4],
+                            const double nu_hat0[4]) {
+  if (controller == nullptr || eta_hat0 == nullptr || nu_hat0 == nullptr) {
+    return ROVSMC_NULL_POINTER;
+  }
+  controller->kernel.reset(vec4(eta_hat0), vec4(nu_hat0));
+  return ROVSMC_OK;
+}
+
+int rovsmc_controller_update(rovsmc_controller* controller, double t, const double measured_eta[4],
+                             const double eta_d[4], const double eta_d_dot[4],
+                             const double eta_d_ddot[4], rovsmc_controller_result* result) {
+  if (controller == nullptr || measured_eta == nullptr || eta_d == nullptr ||
+      eta_d_dot == nullptr || eta_d_ddot == nullptr || result == nullptr) {
+    return ROVSMC_NULL_POINTER;
+  }
+  const rovsmc::ControllerKernelResult& r = controller->kernel.update(
+      t, vec4(measured_eta), vec4(eta_d), vec4(eta_d_dot), vec4(eta_d_ddot));
+  result->time = r.time;
+  for (int i = 0; i < rovsmc::kThrusters; ++i) result->command[i] = r.command[i];
+  copy(r.tau, result->tau);
+  copy(r.eta_hat, result->eta_hat);
+  copy(r.nu_hat, result->nu_hat);
+  copy(r.sliding_variable, result->sliding_variable);
+  copy(r.switching_gain, result->switching_gain);
+  copy(r.gamma2, result->gamma2);
+  return ROVSMC_OK;
+}
+
+const char* rovsmc_status_string(int status) {
+  switch (status) {
+    case ROVSMC_OK:
+      return "ok";
+    case ROVSMC_INVALID_ARGUMENT:
+      return "invalid argument";
+    case ROVSMC_NULL_POINTER:
+      return "null pointer";
+    case ROVSMC_OUT_OF_MEMORY:
+      return "out of memory";
+    case ROVSMC_INTERNAL_ERROR:
+      return "internal error";
+    default:
+      return "unknown status";
+  }
+}
+
+}  // extern "C"
