@@ -4,6 +4,7 @@ project(rovsmc VERSION 0.1.0 LANGUAGES C CXX
 
 option(ROVSMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ROVSMC_BUILD_APPS "Build the rovsmc command-line tool" ON)
+option(ROVSMC_BUILD_EXAMPLES "Build the controller-kernel examples in examples/ (C and C++)" ON)
 option(ROVSMC_NATIVE "Tune for this machine's CPU (-march=native); off for portable packages" ON)
 option(ROVSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(ROVSMC_WITH_MPI AUTO CACHE STRING
@@ -117,6 +118,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfig.cmake
 if(ROVSMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(ROVSMC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 if(ROVSMC_BUILD_BENCHMARKS)
