@@ -22,50 +22,60 @@ std::string number_text(double v) {
                               " is out of range; allowed: " + allowed);
 }
 
+// Field names are `prefix` + `name` (+ "[i]" for a DOF), and every string is built only on a
+// rejection: a valid configuration is checked without allocating (the sampled simulation
+// builds its kernel inside simulate(), which allocates nothing).
 template <class Accepts>
-void check(const std::string& field, double v, Accepts accepts, const std::string& allowed) {
-  if (!std::isfinite(v) || !accepts(v)) reject(field, number_text(v), allowed);
+void check(const char* prefix, const char* name, double v, Accepts accepts, const char* allowed) {
+  if (!std::isfinite(v) || !accepts(v)) {
+    reject(std::string(prefix) + name, number_text(v), allowed);
+  }
 }
 
 template <class Accepts>
-void check(const std::string& field, const Vec4& v, Accepts accepts, const std::string& allowed) {
-  for (int i = 0; i < kDof; ++i)
-    check(field + "[" + std::to_string(i) + "]", v[i], accepts, allowed);
+void check(const char* prefix, const char* name, const Vec4& v, Accepts accepts,
+           const char* allowed) {
+  for (int i = 0; i < kDof; ++i) {
+    if (!std::isfinite(v[i]) || !accepts(v[i])) {
+      reject(std::string(prefix) + name + "[" + std::to_string(i) + "]", number_text(v[i]),
+             allowed);
+    }
+  }
 }
 
 const auto positive = [](double v) { return v > 0.0; };
 const auto non_negative = [](double v) { return v >= 0.0; };
 const auto any = [](double) { return true; };
 
-void check_gain(const std::string& field, const GainLaw& g) {
-  check(field + ".initial", g.initial, any, "a finite number");
+void check_gain(const char* prefix, const GainLaw& g) {
+  check(prefix, ".initial", g.initial, any, "a finite number");
   if (g.adaptive) {
-    check(field + ".rate", g.rate, positive, "rate > 0 (adaptive gain)");
-    check(field + ".leakage", g.leakage, positive, "leakage > 0 (adaptive gain)");
+    check(prefix, ".rate", g.rate, positive, "rate > 0 (adaptive gain)");
+    check(prefix, ".leakage", g.leakage, positive, "leakage > 0 (adaptive gain)");
   }
 }
 
 }  // namespace
 
 void validate(const ControllerKernelParameters& p) {
-  check("period", p.period, positive, "period > 0 [s]");
+  check("", "period", p.period, positive, "period > 0 [s]");
   if (p.substeps < 1 || p.substeps > 100000) {
     reject("substeps", std::to_string(p.substeps), "1 <= substeps <= 100000");
   }
 
   // Nominal model: finite, inertia M0 = diag(m - X_udot, ...) positive definite.
   const VehicleParameters& v = p.nominal_vehicle;
-  check("nominal_vehicle.mass", v.mass, positive, "mass > 0 [kg]");
-  check("nominal_vehicle.inertia_z", v.inertia_z, positive, "inertia_z > 0 [kg m^2]");
-  check("nominal_vehicle.weight", v.weight, non_negative, "weight >= 0 [N]");
-  check("nominal_vehicle.buoyancy", v.buoyancy, non_negative, "buoyancy >= 0 [N]");
+  check("", "nominal_vehicle.mass", v.mass, positive, "mass > 0 [kg]");
+  check("", "nominal_vehicle.inertia_z", v.inertia_z, positive, "inertia_z > 0 [kg m^2]");
+  check("", "nominal_vehicle.weight", v.weight, non_negative, "weight >= 0 [N]");
+  check("", "nominal_vehicle.buoyancy", v.buoyancy, non_negative, "buoyancy >= 0 [N]");
   const auto damping = [](double d) { return d <= 0.0; };
-  check("nominal_vehicle.linear_damping", v.linear_damping.vec(), damping,
+  check("", "nominal_vehicle.linear_damping", v.linear_damping.vec(), damping,
         "<= 0 (SNAME sign convention: D > 0)");
-  check("nominal_vehicle.quadratic_damping", v.quadratic_damping.vec(), damping,
+  check("", "nominal_vehicle.quadratic_damping", v.quadratic_damping.vec(), damping,
         "<= 0 (SNAME sign convention: D > 0)");
   const Vec4 added = v.added_mass.vec();
-  check("nominal_vehicle.added_mass", added, any, "a finite number");
+  check("", "nominal_vehicle.added_mass", added, any, "a finite number");
   const Vec4 inertia = VehicleModel(v).inertia();
   for (int i = 0; i < kDof; ++i) {
     if (!(inertia[i] > 0.0)) {
@@ -76,30 +86,31 @@ void validate(const ControllerKernelParameters& p) {
 
   const ThrusterParameters& t = p.thrusters;
   check(
-      "thrusters.angle_deg", t.angle_deg, [](double a) { return a > 0.0 && a < 90.0; },
+      "", "thrusters.angle_deg", t.angle_deg, [](double a) { return a > 0.0 && a < 90.0; },
       "0 < angle_deg < 90");
-  check("thrusters.lever_arm", t.lever_arm, positive, "lever_arm > 0 [m]");
-  check("thrusters.max_forward", t.max_forward, positive, "max_forward > 0 [N]");
+  check("", "thrusters.lever_arm", t.lever_arm, positive, "lever_arm > 0 [m]");
+  check("", "thrusters.max_forward", t.max_forward, positive, "max_forward > 0 [N]");
   check(
-      "thrusters.max_backward", t.max_backward, [](double b) { return b < 0.0; },
+      "", "thrusters.max_backward", t.max_backward, [](double b) { return b < 0.0; },
       "max_backward < 0 [N]");
-  check("thrusters.time_constant", t.time_constant, positive, "time_constant > 0 [s]");
+  check("", "thrusters.time_constant", t.time_constant, positive, "time_constant > 0 [s]");
 
   const ObserverParameters& o = p.controller.observer;
-  check("controller.observer.gamma1", o.gamma1, positive, "gamma1 > 0");
+  check("", "controller.observer.gamma1", o.gamma1, positive, "gamma1 > 0");
   check_gain("controller.observer.gamma2", o.gamma2);
-  check("controller.observer.filter_time_constant", o.filter_time_constant, positive,
+  check("", "controller.observer.filter_time_constant", o.filter_time_constant, positive,
         "filter_time_constant > 0 [s]");
   const ControlLawParameters& l = p.controller.law;
   check(
-      "controller.law.alpha", l.alpha, [](double a) { return a == 1.0 || (a > 1.0 && a < 2.0); },
+      "", "controller.law.alpha", l.alpha,
+      [](double a) { return a == 1.0 || (a > 1.0 && a < 2.0); },
       "alpha = 1 (SMC) or 1 < alpha < 2 (terminal surface)");
-  check("controller.law.beta", l.beta, positive, "beta > 0");
-  check("controller.law.k1", l.k1, non_negative, "k1 >= 0");
-  check("controller.law.k2", l.k2, non_negative, "k2 >= 0");
+  check("", "controller.law.beta", l.beta, positive, "beta > 0");
+  check("", "controller.law.k1", l.k1, non_negative, "k1 >= 0");
+  check("", "controller.law.k2", l.k2, non_negative, "k2 >= 0");
   check(
-      "controller.law.phi", l.phi, [](double f) { return f > 0.0 && f < 1.0; }, "0 < phi < 1");
-  check("controller.law.boundary_layer", l.boundary_layer, non_negative, "boundary_layer >= 0");
+      "", "controller.law.phi", l.phi, [](double f) { return f > 0.0 && f < 1.0; }, "0 < phi < 1");
+  check("", "controller.law.boundary_layer", l.boundary_layer, non_negative, "boundary_layer >= 0");
   check_gain("controller.law.gain", l.gain);
 
   // The sub-step must resolve the equivalent-injection filter (RK4 on z_dot = -z / T_f).
