@@ -7,7 +7,9 @@
 #include <new>
 
 #include "rovsmc/closed_loop.hpp"
+#include "rovsmc/controller.hpp"
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/rovsmc_c.h"
 #include "rovsmc/simulation.hpp"
 
 namespace {
@@ -81,6 +83,53 @@ TEST(RealTime, RightHandSideAndRk4StepDoNotAllocate) {
 
 TEST(RealTime, MetricsOnlySimulationDoesNotAllocate) {
   const ClosedLoop loop(paper_loop(antsmc_preset()));
+  SimulationSettings settings;
+  settings.duration = 2.0;
+  settings.settling_time = 1.0;
+  AllocationCounter counter;
+  const SimulationResult result = simulate(loop, {}, settings, nullptr);
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(result.ok);
+}
+
+TEST(RealTime, KernelUpdateDoesNotAllocate) {
+  for (const auto& controller : {antsmc_preset(), ntsmc_preset(), smc_preset()}) {
+    ControllerKernelParameters p;
+    p.controller = controller;
+    OutputFeedbackController kernel(p);
+    const SineSignal reference(uniform_sine(0.1, 0.05));
+    const SignalSample r0 = reference.sample(0.0);
+    AllocationCounter counter;
+    kernel.reset(Vec4::Zero(), Vec4::Constant(-0.2));
+    for (int k = 0; k < 500; ++k) {
+      const double t = 0.01 * k;
+      const SignalSample r = reference.sample(t);
+      const ControllerKernelResult& out = kernel.update(t, Vec4::Constant(-0.2 + 0.001 * k), r);
+      kernel.update(t, out.eta_hat, r0.value, r0.rate, r0.acceleration);
+    }
+    EXPECT_EQ(counter.count(), 0);
+  }
+}
+
+TEST(RealTime, CKernelUpdateDoesNotAllocate) {
+  rovsmc_controller_config config;
+  rovsmc_controller_config_init(&config);
+  rovsmc_controller* c = nullptr;
+  ASSERT_EQ(rovsmc_controller_create(&config, &c, nullptr, 0), ROVSMC_OK);
+  const double y[4] = {-0.2, -0.2, -0.2, -0.2}, zero[4] = {0, 0, 0, 0};
+  rovsmc_controller_result r;
+  {
+    AllocationCounter counter;
+    for (int k = 0; k < 500; ++k) rovsmc_controller_update(c, 0.01 * k, y, zero, zero, zero, &r);
+    EXPECT_EQ(counter.count(), 0);
+  }
+  rovsmc_controller_destroy(c);
+}
+
+TEST(RealTime, SampledSimulationDoesNotAllocate) {
+  ClosedLoopParameters p = paper_loop(antsmc_preset());
+  p.sampling.rate_hz = 100.0;
+  const ClosedLoop loop(p);
   SimulationSettings settings;
   settings.duration = 2.0;
   settings.settling_time = 1.0;

@@ -141,6 +141,8 @@ void expect_identical(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(a.controllers[i].name, b.controllers[i].name);
     expect_same(a.controllers[i].parameters, b.controllers[i].parameters,
                 "controllers." + a.controllers[i].name);
+    EXPECT_TRUE(same(a.controllers[i].sampling.rate_hz, b.controllers[i].sampling.rate_hz));
+    EXPECT_EQ(a.controllers[i].sampling.substeps, b.controllers[i].sampling.substeps);
   }
 }
 
@@ -500,7 +502,7 @@ TEST(RoundTrip, NonRoundNumbersAndPerDofLists) {
   c.law.phi = v4(3.0 / 7.0, 0.1, 0.5, 0.9999999999999999);
   c.law.boundary_layer = v4(0.02, 0, 0, 0.0300000001);
   c.law.gain = GainLaw::fixed(v4(3, 0, 1.0 / 3.0, 2));
-  s.controllers.push_back({"per-dof_1", c});
+  s.controllers.push_back({"per-dof_1", c, {}});
 
   const std::string text = to_yaml(s);
   const Scenario back = parse_scenario(text, "resolved.yaml");
@@ -510,7 +512,8 @@ TEST(RoundTrip, NonRoundNumbersAndPerDofLists) {
 
 TEST(RoundTrip, NamesThatPlainYamlWouldReadDifferently) {
   Scenario s = default_scenario();
-  s.controllers = {{"-lead", smc_preset()}, {"null", ntsmc_preset()}, {"123", antsmc_preset()}};
+  s.controllers = {
+      {"-lead", smc_preset(), {}}, {"null", ntsmc_preset(), {}}, {"123", antsmc_preset(), {}}};
   expect_identical(parse_scenario(to_yaml(s), "resolved.yaml"), s);
 }
 
@@ -578,7 +581,7 @@ TEST(RoundTrip, RandomScenarios) {
       c.law.phi = vec(0.01, 0.99);
       c.law.boundary_layer = vec(0, 0.1);
       c.law.gain = gain();
-      s.controllers.push_back({"c" + std::to_string(i), c});
+      s.controllers.push_back({"c" + std::to_string(i), c, {}});
     }
     const std::string text = to_yaml(s);
     Scenario back;
@@ -840,6 +843,67 @@ TEST(ScenarioErrors, MissingFile) {
   const std::string path = testing::TempDir() + "no_such_scenario.yaml";
   EXPECT_EQ(error_of([&] { load_scenario(path); }),
             "cannot read scenario '" + path + "': No such file or directory");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sampled-data controllers: controllers.NAME.rate_hz and substeps.
+
+TEST(Sampling, AbsentIsContinuous) {
+  for (const NamedController& c : default_scenario().controllers) {
+    EXPECT_FALSE(c.sampling.sampled()) << c.name;
+    EXPECT_EQ(c.sampling.substeps, 0);
+  }
+  EXPECT_EQ(to_yaml(default_scenario()).find("rate_hz"), std::string::npos);
+}
+
+TEST(Sampling, ParsedFromTheFileAndFromSet) {
+  const Scenario s = parse_scenario("controllers:\n  antsmc: {rate_hz: 100, substeps: 25}\n", "x");
+  EXPECT_EQ(s.controllers[0].sampling.rate_hz, 100.0);
+  EXPECT_EQ(s.controllers[0].sampling.substeps, 25);
+  const Scenario o = default_scenario_with({"controllers.ntsmc.rate_hz=50"});
+  EXPECT_FALSE(o.find("antsmc")->sampling.sampled());
+  EXPECT_EQ(o.find("ntsmc")->sampling.rate_hz, 50.0);
+  EXPECT_EQ(o.find("ntsmc")->sampling.substeps, 0);  // period / step
+}
+
+TEST(Sampling, RoundTripsWithSubstepsResolved) {
+  const Scenario s =
+      default_scenario_with({"controllers.antsmc.rate_hz=200", "controllers.smc.rate_hz=20",
+                             "controllers.smc.substeps=20"});
+  const std::string text = to_yaml(s);
+  EXPECT_TRUE(contains(text, "    rate_hz: 200\n    substeps: 25\n")) << text;
+  EXPECT_TRUE(contains(text, "    rate_hz: 20\n    substeps: 20\n")) << text;
+  const Scenario back = parse_scenario(text, "resolved.yaml");
+  EXPECT_EQ(back.find("antsmc")->sampling.substeps, 25);
+  EXPECT_EQ(to_yaml(back), text);
+  EXPECT_FALSE(back.find("ntsmc")->sampling.sampled());
+}
+
+TEST(Sampling, PeriodMustBeAWholeNumberOfSteps) {
+  EXPECT_EQ(parse_error("controllers:\n  antsmc: {rate_hz: 300}\n"),
+            "x.yaml:2:21: controllers.antsmc.rate_hz: 300 Hz has a period of 16.6666666667 steps "
+            "of simulation.step = 0.0002; allowed: 1 / rate_hz an integer multiple of "
+            "simulation.step (rate_hz <= 5000); nearest: 312.5 or 294.117647059");
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 6000}\n"), "nearest: 5000"));
+  EXPECT_TRUE(contains(override_error({"controllers.antsmc.rate_hz=300"}),
+                       "--set controllers.antsmc.rate_hz=300: controllers.antsmc.rate_hz: 300 Hz"));
+  EXPECT_NO_THROW(default_scenario_with({"controllers.antsmc.rate_hz=5000"}));
+  EXPECT_NO_THROW(default_scenario_with({"controllers.antsmc.rate_hz=312.5"}));
+}
+
+TEST(Sampling, BadValuesAreRejected) {
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 0}\n"),
+                       "controllers.antsmc.rate_hz: 0 is out of range; allowed: rate_hz > 0"));
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 100, substeps: 2.5}\n"),
+                       "allowed: an integer, 1 <= substeps <= 100000"));
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {substeps: 10}\n"),
+                       "substeps is given without rate_hz"));
+  // 20 Hz with 5 sub-steps: 10 ms, longer than T_f = 5 ms.
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 20, substeps: 5}\n"),
+                       "controllers.antsmc.substeps: 5 sub-steps of the period 0.05 s are 0.01 s "
+                       "long, more than observer.filter_time_constant = 0.005"));
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 100, sub_steps: 2}\n"),
+                       "did you mean 'substeps'?"));
 }
 
 }  // namespace
