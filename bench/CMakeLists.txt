@@ -5,6 +5,7 @@ find_package(benchmark REQUIRED)
 add_executable(rovsmc_benchmarks
   bench_closed_loop.cpp
   bench_csv.cpp
+  bench_kernel.cpp
 )
 target_link_libraries(rovsmc_benchmarks PRIVATE
   rovsmc::rovsmc benchmark::benchmark_main rovsmc_build_options)
