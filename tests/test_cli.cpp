@@ -213,4 +213,37 @@ TEST(Cli, HelpAndVersionExitZero) {
   EXPECT_NE(v.output.find("rovsmc"), std::string::npos);
 }
 
+TEST(Cli, SampledControllerRunsRoundTripsAndFailsLikeAContinuousOne) {
+  // controllers.NAME.rate_hz: same CSV contract; the resolved scenario reproduces the run;
+  // a rate whose period is not a whole number of steps exits 2 with the nearest rates; a
+  // numerical fault exits 3 with the partial CSV.
+  const fs::path a = fresh_dir("sampled_a");
+  const fs::path b = fresh_dir("sampled_b");
+  const std::string rate = " --set controllers.ntsmc.rate_hz=50";
+  const Result r =
+      rovsmc("run " + kShort + " -q --controller ntsmc" + rate + " --out " + a.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(lines(read(a / "ntsmc.csv"))[0], kHeader);
+  const Result printed = rovsmc("scenario " + kShort + rate);
+  ASSERT_EQ(printed.status, 0) << printed.output;
+  EXPECT_NE(printed.output.find("    rate_hz: 50\n    substeps: 100\n"), std::string::npos)
+      << printed.output;
+  const fs::path file = write_file(b, "resolved.yaml", printed.output);
+  ASSERT_EQ(rovsmc("run -q --controller ntsmc --scenario " + file.string() + " --out " + b.string())
+                .status,
+            0);
+  EXPECT_EQ(read(a / "ntsmc.csv"), read(b / "ntsmc.csv"));
+
+  const Result bad = rovsmc("run " + kShort + " --set controllers.ntsmc.rate_hz=300");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("nearest: 312.5 or 294.117647059"), std::string::npos) << bad.output;
+
+  const fs::path c = fresh_dir("sampled_fault");
+  const Result fault =
+      rovsmc("run " + kShort + " --controller smc --set controllers.smc.rate_hz=100" +
+             " --set simulation.divergence_limit=0.1 --out " + c.string());
+  EXPECT_EQ(fault.status, 3) << fault.output;
+  EXPECT_EQ(listing(c), (std::vector<std::string>{"metrics.json", "smc.partial.csv"}));
+}
+
 }  // namespace
