@@ -1,5 +1,5 @@
 // Fixed-step simulation of the closed loop with RK4, streaming log rows to a sink and
-// accumulating metrics on every step.
+// accumulating metrics on every step, with a continuous or a sampled-data controller.
 #pragma once
 
 #include <cstdint>
@@ -55,6 +55,12 @@ struct SimulationResult {
 /// Runs the closed loop from `initial` over the settings' time grid. `sink` may be null.
 /// A numerical fault stops the run and is reported in the result (never thrown); the sink has
 /// then received every row up to the fault.
+///
+/// With loop.parameters().sampling.sampled(), the controller is the sampled-data kernel
+/// (controller.hpp), updated every round(1 / (rate_hz step)) steps on the position measured
+/// then, its command held in between; otherwise it is continuous (the paper). Throws
+/// std::invalid_argument, before the run, if the sampling makes an invalid kernel
+/// configuration (a Scenario never does: it is checked when parsed).
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink = nullptr);
 
