@@ -1094,6 +1094,12 @@ void Reader::check_sampling(const Scenario& s) const {
                     "1 / rate_hz an integer multiple of simulation.step (rate_hz <= " +
                         rounded(1.0 / h) + "); nearest: " + nearest);
     }
+    if (c.sampling.substeps == 0 && whole > 100000.0) {
+      fail_relation({path, "simulation.step"}, path,
+                    number_text(rate) + " Hz has a period of " + rounded(whole) +
+                        " steps, and as many kernel sub-steps by default",
+                    "at most 100000 sub-steps: a higher rate_hz, or substeps given explicitly");
+    }
     const int substeps = c.sampling.substeps > 0 ? c.sampling.substeps : static_cast<int>(whole);
     const double substep = whole * h / substeps;
     const double t_f = c.parameters.observer.filter_time_constant;

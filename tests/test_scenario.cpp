@@ -902,6 +902,11 @@ TEST(Sampling, BadValuesAreRejected) {
   EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 20, substeps: 5}\n"),
                        "controllers.antsmc.substeps: 5 sub-steps of the period 0.05 s are 0.01 s "
                        "long, more than observer.filter_time_constant = 0.005"));
+  // 0.01 Hz: 500000 steps per period, too many default sub-steps; explicit ones are fine.
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 0.01}\n"),
+                       "allowed: at most 100000 sub-steps"));
+  EXPECT_NO_THROW(
+      parse_scenario("controllers:\n  antsmc: {rate_hz: 0.01, substeps: 20000}\n", "x"));
   EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 100, sub_steps: 2}\n"),
                        "did you mean 'substeps'?"));
 }
