@@ -1,9 +1,10 @@
 cmake_minimum_required(VERSION 3.22)
-project(rovsmc VERSION 0.1.0 LANGUAGES CXX
+project(rovsmc VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Output-feedback adaptive terminal sliding-mode control of a 4-DOF ROV")
 
 option(ROVSMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ROVSMC_BUILD_APPS "Build the rovsmc command-line tool" ON)
+option(ROVSMC_BUILD_EXAMPLES "Build the controller-kernel examples in examples/ (C and C++)" ON)
 option(ROVSMC_NATIVE "Tune for this machine's CPU (-march=native); off for portable packages" ON)
 option(ROVSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(ROVSMC_WITH_MPI AUTO CACHE STRING
@@ -24,8 +25,10 @@ find_package(yaml-cpp REQUIRED)
 # ---------------------------------------------------------------------------------------------
 # Library
 add_library(rovsmc
+  src/c_api.cpp
   src/closed_loop.cpp
   src/control_law.cpp
+  src/controller.cpp
   src/csv_log.cpp
   src/metrics.cpp
   src/metrics_json.cpp
@@ -117,6 +120,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfig.cmake
 if(ROVSMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(ROVSMC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 if(ROVSMC_BUILD_BENCHMARKS)

@@ -34,16 +34,6 @@ std::string source_name(const ScenarioSource& source) {
   return source.file.empty() ? std::string("(built-in paper scenario)") : source.file;
 }
 
-// The sensor block is parsed and validated, but simulate() does not use it yet (docs/sensors.md):
-// refuse a run that would silently ignore it. Remove when the sensor is wired in.
-void require_ideal_sensor(const Scenario& scenario) {
-  if (!scenario.loop.sensor.ideal()) {
-    throw ScenarioError(
-        "sensor: a non-ideal sensor is not simulated yet (docs/sensors.md); allowed: the ideal "
-        "sensor (noise_std, bias, quantization, rate_hz and latency all 0)");
-  }
-}
-
 // The controllers to run, in the order asked; throws ScenarioError for an unknown name.
 std::vector<const NamedController*> select(const Scenario& scenario,
                                            const std::vector<std::string>& names) {
@@ -102,10 +92,11 @@ bool stderr_is_terminal() {
 // Simulates one controller, streaming its CSV to `csv_path`. On a numerical failure the rows
 // so far are kept as NAME.partial.csv and the failure is reported.
 RunRecord run_one(const Scenario& scenario, const std::string& name,
-                  const ControllerParameters& controller, const std::string& csv_path,
-                  const std::string& progress_label, bool quiet) {
+                  const ControllerParameters& controller, const ControllerSampling& sampling,
+                  const std::string& csv_path, const std::string& progress_label, bool quiet) {
   ClosedLoopParameters parameters = scenario.loop;
   parameters.controller = controller;
+  parameters.sampling = sampling;
   const ClosedLoop loop(parameters);
   const auto start = std::chrono::steady_clock::now();
   CsvLog csv(csv_path);
@@ -166,7 +157,6 @@ int run_command(const RunOptions& options) {
   std::vector<const NamedController*> controllers;
   try {
     scenario = load(options.scenario);
-    require_ideal_sensor(scenario);
     controllers = select(scenario, options.controllers);
   } catch (const ScenarioError& e) {
     error(e.what());
@@ -181,8 +171,8 @@ int run_command(const RunOptions& options) {
       const NamedController& c = *controllers[i];
       const std::string label =
           "[" + std::to_string(i + 1) + "/" + std::to_string(controllers.size()) + "] " + c.name;
-      records.push_back(run_one(scenario, c.name, c.parameters, (dir / (c.name + ".csv")).string(),
-                                label, options.quiet));
+      records.push_back(run_one(scenario, c.name, c.parameters, c.sampling,
+                                (dir / (c.name + ".csv")).string(), label, options.quiet));
     }
     const std::string metrics_path = (dir / "metrics.json").string();
     write_file_atomically(
@@ -202,7 +192,6 @@ int paper_command(const PaperOptions& options) {
   std::vector<const NamedController*> controllers;
   try {
     scenario = load(options.scenario);
-    require_ideal_sensor(scenario);
     controllers = select(scenario, {"antsmc", "ntsmc", "smc"});
     if (!(options.boundary_layer > 0.0) || !std::isfinite(options.boundary_layer)) {
       throw ScenarioError("--boundary-layer " + format_double(options.boundary_layer) +
@@ -231,8 +220,8 @@ int paper_command(const PaperOptions& options) {
           name += "_bl";
         }
         const std::string label = "[" + std::to_string(++index) + "/6] " + name;
-        records.push_back(run_one(scenario, name, parameters, (data / (name + ".csv")).string(),
-                                  label, options.quiet));
+        records.push_back(run_one(scenario, name, parameters, c->sampling,
+                                  (data / (name + ".csv")).string(), label, options.quiet));
       }
     }
     write_file_atomically((dir / "metrics.json").string(),

@@ -1,9 +1,12 @@
 #include "rovsmc/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "rovsmc/controller.hpp"
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/sensor.hpp"
 
 namespace rovsmc {
 
@@ -36,10 +39,121 @@ int first_fault(const ClosedLoopState& x, double limit) {
   return -1;
 }
 
-}  // namespace
+// The two ways the controller runs, as policies of the one simulation loop below.
+//
+// sample(k, t, x): called before step k (and once at the end, k = n) with the state at t; may
+// update the controller's part of x. rhs(signals, x, dx, out): the closed loop's right-hand
+// side. final_outputs(signals, x, out): the outputs at the last instant.
 
-SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
-                          const SimulationSettings& settings, LogSink* sink) {
+// The measured position the controller sees (sensor.hpp): with the ideal sensor, the true eta
+// of the state itself (the paper; no copy, bit for bit); otherwise the sensor's latest
+// delivered reading, advanced once per plant step and held over the step's RK4 stages.
+class Measurement {
+ public:
+  Measurement(const ClosedLoop& loop, double step)
+      : ideal_(loop.parameters().sensor.ideal()), sensor_(loop.parameters().sensor, step) {}
+  bool ideal() const { return ideal_; }
+  // Before plant step k, with the true state at t = k h.
+  void step(std::int64_t k, const ClosedLoopState& x) {
+    if (ideal_) return;
+    sensor_.step(k, x.eta());
+    held_ = PositionMeasurement::of(sensor_.measurement());
+  }
+  const PositionMeasurement& held() const { return held_; }
+  Vec4 position(const ClosedLoopState& x) const { return ideal_ ? Vec4(x.eta()) : held_.eta; }
+
+ private:
+  bool ideal_;
+  PositionSensor sensor_;
+  PositionMeasurement held_;
+};
+
+// The paper's: the controller is part of the ODE, evaluated in every RK4 stage.
+class ContinuousController {
+ public:
+  ContinuousController(const ClosedLoop& loop, const Measurement& measurement)
+      : loop_(loop), measurement_(measurement) {}
+  void sample(std::int64_t, double, ClosedLoopState&) {}
+  void rhs(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
+           ClosedLoopOutputs& out) const {
+    if (measurement_.ideal()) {
+      loop_.derivative(signals, x, dx, out);
+    } else {
+      loop_.derivative(signals, x, measurement_.held(), dx, out);
+    }
+  }
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState& x,
+                     ClosedLoopOutputs& out) const {
+    ClosedLoopState dx;
+    rhs(signals, x, dx, out);
+  }
+
+ private:
+  const ClosedLoop& loop_;
+  const Measurement& measurement_;
+};
+
+// The kernel of controller.hpp, updated every `every` steps on the position measured at that
+// instant; between samples its command is held (zero-order hold) and only the plant moves.
+class SampledController {
+ public:
+  SampledController(const ClosedLoop& loop, const Measurement& measurement,
+                    const InitialConditions& initial, double step)
+      : loop_(loop),
+        measurement_(measurement),
+        every_(std::max<std::int64_t>(
+            1, std::llround(1.0 / (loop.parameters().sampling.rate_hz * step)))),
+        kernel_(kernel_parameters(loop, step, every_)) {
+    kernel_.reset(initial.eta_hat, initial.nu_hat);
+  }
+
+  void sample(std::int64_t k, double t, ClosedLoopState& x) {
+    if (k % every_ != 0) return;
+    TimeSignals signals;
+    loop_.time_signals(t, signals);
+    const ControllerKernelResult& r =
+        kernel_.update(t, measurement_.position(x), signals.reference);
+    x.controller() = kernel_.state().x;
+    held_.tau = r.tau;
+    held_.command = r.command;
+    held_.sliding_variable = r.sliding_variable;
+  }
+  void rhs(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
+           ClosedLoopOutputs& out) const {
+    loop_.plant_derivative(signals, x, held_.command, dx);
+    out = held_;
+    out.reference = signals.reference.value;
+  }
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState&,
+                     ClosedLoopOutputs& out) const {
+    out = held_;
+    out.reference = signals.reference.value;
+  }
+
+ private:
+  static ControllerKernelParameters kernel_parameters(const ClosedLoop& loop, double step,
+                                                      std::int64_t every) {
+    const ClosedLoopParameters& p = loop.parameters();
+    ControllerKernelParameters k;
+    k.nominal_vehicle = loop.nominal_model().parameters();
+    k.thrusters = p.thrusters;
+    k.controller = p.controller;
+    k.period = static_cast<double>(every) * step;  // exactly `every` plant steps
+    k.substeps = p.sampling.substeps > 0 ? p.sampling.substeps : static_cast<int>(every);
+    return k;
+  }
+
+  const ClosedLoop& loop_;
+  const Measurement& measurement_;
+  std::int64_t every_;
+  OutputFeedbackController kernel_;
+  ClosedLoopOutputs held_;
+};
+
+template <class Controller>
+SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controller& controller,
+                     const InitialConditions& initial, const SimulationSettings& settings,
+                     LogSink* sink) {
   const double h = settings.step;
   const std::int64_t n = settings.steps();
   const std::int64_t log_every = settings.log_every();
@@ -62,12 +176,14 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
       loop.time_signals(t, signals);
       signals_time = t;
     }
-    loop.derivative(signals, state, rate, first_stage ? outputs : stage_outputs);
+    controller.rhs(signals, state, rate, first_stage ? outputs : stage_outputs);
     first_stage = false;
   };
 
   for (std::int64_t k = 0; k < n; ++k) {
     const double t = grid_time(k, h);
+    measurement.step(k, x);
+    controller.sample(k, t, x);
     const ClosedLoopState x_k = x;
     first_stage = true;
     rk4_step(rhs, t, h, x, k1, k2, k3, k4, scratch);
@@ -86,13 +202,29 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
 
   // The last instant: outputs at the final state, logged and counted (no step follows it).
   const double t_end = grid_time(n, h);
-  loop.derivative(t_end, x, k1, outputs);
+  measurement.step(n, x);
+  controller.sample(n, t_end, x);
+  loop.time_signals(t_end, signals);
+  controller.final_outputs(signals, x, outputs);
   metrics.add(t_end, x, outputs, 0.0);
   if (sink != nullptr && n % log_every == 0) sink->write({t_end, &x, &outputs});
   result.final_state = x;
   result.final_time = t_end;
   result.metrics = metrics.finish(x, t_end);
   return result;
+}
+
+}  // namespace
+
+SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
+                          const SimulationSettings& settings, LogSink* sink) {
+  Measurement measurement(loop, settings.step);
+  if (loop.parameters().sampling.sampled()) {
+    SampledController controller(loop, measurement, initial, settings.step);
+    return run(loop, measurement, controller, initial, settings, sink);
+  }
+  ContinuousController controller(loop, measurement);
+  return run(loop, measurement, controller, initial, settings, sink);
 }
 
 }  // namespace rovsmc
