@@ -12,10 +12,14 @@ const char* state_name(int i) {
   return (i >= 0 && i < kStateSize) ? kNames[i] : "?";
 }
 
+VehicleParameters nominal_parameters(const ClosedLoopParameters& p) {
+  return p.nominal_vehicle ? *p.nominal_vehicle : scaled(p.plant, p.nominal_scale);
+}
+
 ClosedLoop::ClosedLoop(const ClosedLoopParameters& p)
     : parameters_(p),
       plant_(p.plant),
-      nominal_(scaled(p.plant, p.nominal_scale)),
+      nominal_(nominal_parameters(p)),
       thrusters_(p.thrusters),
       observer_(nominal_, p.controller.observer),
       law_(nominal_, p.controller.law),

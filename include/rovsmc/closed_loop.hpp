@@ -8,6 +8,8 @@
 //   law:        see control_law.hpp, tau from eta_hat, nu_hat and eta_d
 #pragma once
 
+#include <optional>
+
 #include "rovsmc/control_law.hpp"
 #include "rovsmc/observer.hpp"
 #include "rovsmc/presets.hpp"
@@ -53,8 +55,13 @@ const char* state_name(int i);
 /// Everything that defines one closed-loop simulation except its time grid. The defaults are
 /// Section IV's, with the ANTSMC controller.
 struct ClosedLoopParameters {
-  VehicleParameters plant;     ///< the true vehicle (Table I)
-  double nominal_scale = 0.8;  ///< observer/controller model = nominal_scale x plant
+  VehicleParameters plant;  ///< the true vehicle (Table I)
+  /// The observer/controller model is nominal_scale x plant (Section IV: 0.8) unless
+  /// nominal_vehicle is given; see nominal_parameters().
+  double nominal_scale = 0.8;
+  /// The observer/controller model itself, in absolute values; when given, nominal_scale is
+  /// not used. For a model error that differs per parameter.
+  std::optional<VehicleParameters> nominal_vehicle;
   ThrusterParameters thrusters;
   /// eta_d(t) [m, rad]; Section IV: 0.1 sin(0.1 pi t).
   SineParameters reference = uniform_sine(0.1, 0.05);
@@ -62,6 +69,10 @@ struct ClosedLoopParameters {
   SineParameters disturbance = uniform_sine(0.1, 0.1);
   ControllerParameters controller = antsmc_preset();
 };
+
+/// The parameters of the nominal model the observer and the controller use: nominal_vehicle
+/// if given, else nominal_scale x plant.
+VehicleParameters nominal_parameters(const ClosedLoopParameters& parameters);
 
 /// Initial values (Section IV: eta = -0.2, nu = 0, eta_hat = 0, nu_hat = -0.2).
 struct InitialConditions {
