@@ -50,6 +50,9 @@ thrusters:                          # eq. (7) and Table I
 # Section IV: the observer and the controller use every Table I parameter scaled by 0.8
 # ("20% smaller than those used in ROV's model").
 nominal_scale: 0.8
+# Or give the model itself, for a model error that differs per parameter: a block
+# `nominal_vehicle:` with the keys of `vehicle`, in absolute values (a missing key keeps its
+# value in 0.8 x vehicle). nominal_scale must then be left at 0.8: it is not used.
 
 # Section IV: eta_d = 0.1 sin(0.1 pi t) on all four DOF [m, rad].
 # Each DOF: offset + amplitude sin(2 pi frequency_hz t + phase).

@@ -76,6 +76,9 @@ thrusters:                          # eq. (7) and Table I
 # Section IV: the observer and the controller use every Table I parameter scaled by 0.8
 # ("20% smaller than those used in ROV's model").
 nominal_scale: 0.8
+# Or give the model itself, for a model error that differs per parameter: a block
+# `nominal_vehicle:` with the keys of `vehicle`, in absolute values (a missing key keeps its
+# value in 0.8 x vehicle). nominal_scale must then be left at 0.8: it is not used.
 
 # Section IV: eta_d = 0.1 sin(0.1 pi t) on all four DOF [m, rad].
 # Each DOF: offset + amplitude sin(2 pi frequency_hz t + phase).
@@ -529,9 +532,9 @@ std::string allowed_text(const Rule& rule, std::string_view path) {
 // ---------------------------------------------------------------------------------------------
 // The schema.
 
-constexpr std::array<std::string_view, 8> kTopKeys = {"simulation",    "vehicle",    "thrusters",
-                                                      "nominal_scale", "reference",  "disturbance",
-                                                      "initial",       "controllers"};
+constexpr std::array<std::string_view, 9> kTopKeys = {
+    "simulation", "vehicle",     "thrusters", "nominal_scale", "nominal_vehicle",
+    "reference",  "disturbance", "initial",   "controllers"};
 constexpr std::array<std::string_view, 7> kSimulationKeys = {
     "duration",         "step",
     "log_interval",     "settling_time",
@@ -669,7 +672,8 @@ class Reader {
   }
 
   void read_simulation(const Tree& node, SimulationSettings& s);
-  void read_vehicle(const Tree& node, VehicleParameters& p);
+  void read_vehicle(const Tree& node, std::string_view path, VehicleParameters& p);
+  void read_nominal_vehicle(const Tree& root, const Tree& node, ClosedLoopParameters& loop);
   void read_derivatives(const Tree& parent, std::string_view key, std::string_view path, Keys names,
                         const Rule& rule, Derivatives4& d);
   void read_thrusters(const Tree& node, ThrusterParameters& t);
@@ -694,9 +698,10 @@ Scenario Reader::scenario(const Tree& root) {
   Scenario s = default_scenario();
   check_keys(root, "", kTopKeys);
   if (const Tree* n = root.find("simulation")) read_simulation(*n, s.simulation);
-  if (const Tree* n = root.find("vehicle")) read_vehicle(*n, s.loop.plant);
+  if (const Tree* n = root.find("vehicle")) read_vehicle(*n, "vehicle", s.loop.plant);
   if (const Tree* n = root.find("thrusters")) read_thrusters(*n, s.loop.thrusters);
   read(root, "nominal_scale", "", s.loop.nominal_scale, kPositive);
+  if (const Tree* n = root.find("nominal_vehicle")) read_nominal_vehicle(root, *n, s.loop);
   if (const Tree* n = root.find("reference")) read_sine(*n, "reference", s.loop.reference);
   if (const Tree* n = root.find("disturbance")) read_sine(*n, "disturbance", s.loop.disturbance);
   if (const Tree* n = root.find("initial")) read_initial(*n, s.initial);
@@ -731,8 +736,8 @@ void Reader::read_derivatives(const Tree& parent, std::string_view key, std::str
   for (std::string_view name : names) read(*node, name, p, *fields[i++], rule);
 }
 
-void Reader::read_vehicle(const Tree& node, VehicleParameters& v) {
-  constexpr std::string_view p = "vehicle";
+// The plant (`vehicle`) and the nominal model (`nominal_vehicle`) take the same keys and ranges.
+void Reader::read_vehicle(const Tree& node, std::string_view p, VehicleParameters& v) {
   check_keys(node, p, kVehicleKeys);
   read(node, "mass", p, v.mass, kPositive);
   read(node, "weight", p, v.weight, kPositive);
@@ -743,6 +748,30 @@ void Reader::read_vehicle(const Tree& node, VehicleParameters& v) {
   read_derivatives(node, "linear_damping", p, kLinearDampingKeys, kDamping, v.linear_damping);
   read_derivatives(node, "quadratic_damping", p, kQuadraticDampingKeys, kDamping,
                    v.quadratic_damping);
+}
+
+// nominal_vehicle is the nominal model itself, in place of nominal_scale x vehicle. Its missing
+// keys keep the values of that default nominal model (0.8 x the plant's), so that
+// `--set nominal_vehicle.mass=4` changes one parameter of the model and nothing else. A
+// nominal_scale other than the default would then mean nothing: it is rejected.
+void Reader::read_nominal_vehicle(const Tree& root, const Tree& node, ClosedLoopParameters& loop) {
+  const double default_scale = ClosedLoopParameters{}.nominal_scale;
+  if (loop.nominal_scale != default_scale) {
+    const auto key = std::find_if(root.keys.begin(), root.keys.end(),
+                                  [](const Key& k) { return k.name == "nominal_vehicle"; });
+    const std::string given = location(key->origin, source_);
+    fail_relation({"nominal_scale"}, "nominal_scale",
+                  number_text(loop.nominal_scale) + " conflicts with nominal_vehicle (given at " +
+                      given +
+                      "), which is the nominal model itself; remove nominal_scale (or set it to " +
+                      number_text(default_scale) +
+                      ") and give the model in nominal_vehicle, or remove nominal_vehicle",
+                  "nominal_scale (model = nominal_scale x vehicle) or nominal_vehicle (the model's "
+                  "own values), not both");
+  }
+  VehicleParameters nominal = scaled(loop.plant, loop.nominal_scale);
+  read_vehicle(node, "nominal_vehicle", nominal);
+  loop.nominal_vehicle = nominal;
 }
 
 void Reader::read_thrusters(const Tree& node, ThrusterParameters& t) {
@@ -1004,27 +1033,38 @@ void Reader::check_vehicle(const ClosedLoopParameters& loop) const {
                                  {"Y_vdot", "mass", "m - Y_vdot"},
                                  {"Z_wdot", "mass", "m - Z_wdot"},
                                  {"N_rdot", "inertia_z", "I_z - N_rdot"}};
-  const Vec4 plant = VehicleModel(loop.plant).inertia();
-  const Vec4 nominal = VehicleModel(scaled(loop.plant, loop.nominal_scale)).inertia();
-  const Vec4 added = loop.plant.added_mass.vec();
+  const VehicleParameters nominal = nominal_parameters(loop);
+  const Vec4 plant_inertia = VehicleModel(loop.plant).inertia();
+  const Vec4 nominal_inertia = VehicleModel(nominal).inertia();
+  const Vec4 plant_added = loop.plant.added_mass.vec();
+  const Vec4 nominal_added = nominal.added_mass.vec();
   for (int i = 0; i < kDof; ++i) {
     const Term& t = kTerms[i];
     const std::string added_path = "vehicle.added_mass." + std::string(t.added);
     const std::string rigid_path = "vehicle." + std::string(t.rigid);
     const std::string allowed = std::string(t.added) + " < " + std::string(t.rigid) +
                                 " (the inertia matrix M must be positive definite)";
-    if (!(plant[i] > 0.0)) {
+    if (!(plant_inertia[i] > 0.0)) {
       fail_relation({added_path, rigid_path}, added_path,
-                    number_text(added[i]) + " makes the inertia " + std::string(t.formula) + " = " +
-                        rounded(plant[i]) + " non-positive",
+                    number_text(plant_added[i]) + " makes the inertia " + std::string(t.formula) +
+                        " = " + rounded(plant_inertia[i]) + " non-positive",
                     allowed);
     }
-    if (!(nominal[i] > 0.0)) {
-      fail_relation({added_path, rigid_path, "nominal_scale"}, added_path,
-                    number_text(added[i]) + " makes the nominal inertia nominal_scale (" +
-                        std::string(t.formula) + ") = " + rounded(nominal[i]) + " non-positive",
-                    allowed);
+    if (nominal_inertia[i] > 0.0) continue;
+    if (loop.nominal_vehicle) {
+      // Located at the nominal model's own keys, else at the plant's (its defaults' source).
+      const std::string nominal_added_path = "nominal_" + added_path;
+      fail_relation(
+          {nominal_added_path, "nominal_" + rigid_path, added_path, rigid_path}, nominal_added_path,
+          number_text(nominal_added[i]) + " makes the nominal inertia " + std::string(t.formula) +
+              " = " + rounded(nominal_inertia[i]) + " non-positive",
+          allowed);
     }
+    fail_relation({added_path, rigid_path, "nominal_scale"}, added_path,
+                  number_text(plant_added[i]) + " makes the nominal inertia nominal_scale (" +
+                      std::string(t.formula) + ") = " + rounded(nominal_inertia[i]) +
+                      " non-positive",
+                  allowed);
   }
 }
 
@@ -1174,6 +1214,16 @@ class Emitter {
     int i = 0;
     for (std::string_view name : names) line(indent + 1, name, number_text(values[i++]));
   }
+  void vehicle(std::string_view key, const VehicleParameters& v) {
+    line(0, key);
+    line(1, "mass", number_text(v.mass));
+    line(1, "weight", number_text(v.weight));
+    line(1, "buoyancy", number_text(v.buoyancy));
+    line(1, "inertia_z", number_text(v.inertia_z));
+    derivatives(1, "added_mass", kAddedMassKeys, v.added_mass);
+    derivatives(1, "linear_damping", kLinearDampingKeys, v.linear_damping);
+    derivatives(1, "quadratic_damping", kQuadraticDampingKeys, v.quadratic_damping);
+  }
   void sine(std::string_view key, const SineParameters& s) {
     line(0, key);
     line(1, "amplitude", yaml_vec4(s.amplitude));
@@ -1260,15 +1310,7 @@ std::string to_yaml(const Scenario& s) {
   e.line(1, "observer_convergence_band", number_text(sim.observer_convergence_band));
   e.line(1, "divergence_limit", number_text(sim.divergence_limit));
 
-  const VehicleParameters& v = s.loop.plant;
-  e.line(0, "vehicle");
-  e.line(1, "mass", number_text(v.mass));
-  e.line(1, "weight", number_text(v.weight));
-  e.line(1, "buoyancy", number_text(v.buoyancy));
-  e.line(1, "inertia_z", number_text(v.inertia_z));
-  e.derivatives(1, "added_mass", kAddedMassKeys, v.added_mass);
-  e.derivatives(1, "linear_damping", kLinearDampingKeys, v.linear_damping);
-  e.derivatives(1, "quadratic_damping", kQuadraticDampingKeys, v.quadratic_damping);
+  e.vehicle("vehicle", s.loop.plant);
 
   const ThrusterParameters& t = s.loop.thrusters;
   e.line(0, "thrusters");
@@ -1280,6 +1322,10 @@ std::string to_yaml(const Scenario& s) {
   e.line(1, "saturate", t.saturate ? "true" : "false");
 
   e.line(0, "nominal_scale", number_text(s.loop.nominal_scale));
+  if (s.loop.nominal_vehicle) {
+    e.comment("The observer/controller model (nominal_scale is not used):");
+    e.vehicle("nominal_vehicle", *s.loop.nominal_vehicle);
+  }
   e.sine("reference", s.loop.reference);
   e.sine("disturbance", s.loop.disturbance);
 

@@ -96,6 +96,16 @@ void expect_same(const ControllerParameters& a, const ControllerParameters& b,
   expect_same(a.law.gain, b.law.gain, what + ".law.gain");
 }
 
+void expect_same(const VehicleParameters& v, const VehicleParameters& w, const std::string& what) {
+  expect_same(v.mass, w.mass, what + ".mass");
+  expect_same(v.weight, w.weight, what + ".weight");
+  expect_same(v.buoyancy, w.buoyancy, what + ".buoyancy");
+  expect_same(v.inertia_z, w.inertia_z, what + ".inertia_z");
+  expect_same(v.added_mass, w.added_mass, what + ".added_mass");
+  expect_same(v.linear_damping, w.linear_damping, what + ".linear_damping");
+  expect_same(v.quadratic_damping, w.quadratic_damping, what + ".quadratic_damping");
+}
+
 void expect_identical(const Scenario& a, const Scenario& b) {
   const SimulationSettings& s = a.simulation;
   const SimulationSettings& t = b.simulation;
@@ -108,15 +118,7 @@ void expect_identical(const Scenario& a, const Scenario& b) {
               "simulation.observer_convergence_band");
   expect_same(s.divergence_limit, t.divergence_limit, "simulation.divergence_limit");
 
-  const VehicleParameters& v = a.loop.plant;
-  const VehicleParameters& w = b.loop.plant;
-  expect_same(v.mass, w.mass, "vehicle.mass");
-  expect_same(v.weight, w.weight, "vehicle.weight");
-  expect_same(v.buoyancy, w.buoyancy, "vehicle.buoyancy");
-  expect_same(v.inertia_z, w.inertia_z, "vehicle.inertia_z");
-  expect_same(v.added_mass, w.added_mass, "vehicle.added_mass");
-  expect_same(v.linear_damping, w.linear_damping, "vehicle.linear_damping");
-  expect_same(v.quadratic_damping, w.quadratic_damping, "vehicle.quadratic_damping");
+  expect_same(a.loop.plant, b.loop.plant, "vehicle");
 
   const ThrusterParameters& p = a.loop.thrusters;
   const ThrusterParameters& q = b.loop.thrusters;
@@ -128,6 +130,10 @@ void expect_identical(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(p.saturate, q.saturate) << "thrusters.saturate";
 
   expect_same(a.loop.nominal_scale, b.loop.nominal_scale, "nominal_scale");
+  ASSERT_EQ(a.loop.nominal_vehicle.has_value(), b.loop.nominal_vehicle.has_value());
+  if (a.loop.nominal_vehicle) {
+    expect_same(*a.loop.nominal_vehicle, *b.loop.nominal_vehicle, "nominal_vehicle");
+  }
   expect_same(a.loop.reference, b.loop.reference, "reference");
   expect_same(a.loop.disturbance, b.loop.disturbance, "disturbance");
 
@@ -557,6 +563,14 @@ TEST(RoundTrip, RandomScenarios) {
     t.time_constant = uniform(0.01, 1);
     t.saturate = coin();
     s.loop.nominal_scale = uniform(0.5, 1.5);
+    if (coin()) {  // the nominal model itself instead of a scale
+      s.loop.nominal_scale = 0.8;
+      VehicleParameters n = scaled(v, uniform(0.5, 1.5));
+      n.mass = uniform(1, 10);
+      n.added_mass.yaw = uniform(-2, 0.02);
+      n.quadratic_damping.surge = -0.0;
+      s.loop.nominal_vehicle = n;
+    }
     for (SineParameters* sine : {&s.loop.reference, &s.loop.disturbance}) {
       sine->amplitude = vec(-1, 1);
       sine->frequency_hz = vec(0, 1);
@@ -585,6 +599,167 @@ TEST(RoundTrip, RandomScenarios) {
     ASSERT_NO_THROW(back = parse_scenario(text, "random.yaml")) << text;
     expect_identical(back, s);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The nominal model: nominal_scale x vehicle, or nominal_vehicle itself.
+
+// Table I x 0.8, written out as a scenario block.
+constexpr const char* kNominalBlock =
+    "nominal_vehicle:\n"
+    "  mass: 4.08\n"
+    "  weight: 40\n"
+    "  buoyancy: 40.32\n"
+    "  inertia_z: 0.72\n"
+    "  added_mass: {X_udot: -2.64, Y_vdot: -3.44, Z_wdot: -5.12, N_rdot: -1.44}\n"
+    "  linear_damping: {X_u: -8.96, Y_v: -10.8, Z_w: -13.2, N_r: -7.68}\n"
+    "  quadratic_damping: {X_uu: -2.56, Y_vv: -2.16, Z_ww: -2.8, N_rr: -1.04}\n";
+
+TEST(NominalModel, WithoutNominalVehicleIsTheScaleTimesThePlant) {
+  const Scenario s = parse_scenario("vehicle: {mass: 7, linear_damping: {Y_v: -20}}\n", "x.yaml");
+  EXPECT_FALSE(s.loop.nominal_vehicle.has_value());
+  expect_same(nominal_parameters(s.loop), scaled(s.loop.plant, 0.8), "nominal");
+  const ClosedLoop loop(s.loop);
+  expect_same(loop.nominal_model().parameters(), scaled(s.loop.plant, 0.8), "nominal_model()");
+  EXPECT_EQ(loop.nominal_model().parameters().mass, 7 * 0.8);
+  EXPECT_EQ(loop.nominal_model().parameters().linear_damping.sway, -20 * 0.8);
+  // The paper's scenario, too.
+  EXPECT_FALSE(default_scenario().loop.nominal_vehicle.has_value());
+  expect_same(ClosedLoop(default_scenario().loop).nominal_model().parameters(),
+              scaled(VehicleParameters{}, 0.8), "paper nominal_model()");
+}
+
+TEST(NominalModel, NominalVehicleIsTheModelTheClosedLoopUses) {
+  const Scenario s = parse_scenario(std::string("vehicle: {mass: 6}\n") + kNominalBlock, "x.yaml",
+                                    {"nominal_vehicle.inertia_z=0.5"});
+  ASSERT_TRUE(s.loop.nominal_vehicle.has_value());
+  const VehicleParameters& n = *s.loop.nominal_vehicle;
+  EXPECT_EQ(n.mass, 4.08);
+  EXPECT_EQ(n.weight, 40.0);
+  EXPECT_EQ(n.buoyancy, 40.32);
+  EXPECT_EQ(n.inertia_z, 0.5);  // the override
+  EXPECT_EQ(n.added_mass.vec(), v4(-2.64, -3.44, -5.12, -1.44));
+  EXPECT_EQ(n.quadratic_damping.vec(), v4(-2.56, -2.16, -2.8, -1.04));
+  EXPECT_EQ(s.loop.plant.mass, 6.0);  // the plant is not touched
+  EXPECT_EQ(s.loop.plant.inertia_z, 0.9);
+  const ClosedLoop loop(s.loop);
+  expect_same(loop.nominal_model().parameters(), n, "nominal_model()");
+  expect_same(loop.observer().nominal_model().parameters(), n, "observer's model");
+  expect_same(loop.plant().parameters(), s.loop.plant, "plant()");
+}
+
+TEST(NominalModel, DuplicateKeyInTheBlockIsRejected) {
+  EXPECT_TRUE(contains(parse_error(std::string(kNominalBlock) + "  linear_damping: {X_u: -9}\n"),
+                       "nominal_vehicle.linear_damping: duplicate key"));
+}
+
+TEST(NominalModel, MissingKeysKeepTheDefaultNominalModel) {
+  // A partial block edits 0.8 x vehicle; the plant's own values are not the default.
+  const Scenario s = parse_scenario(
+      "vehicle: {mass: 10, added_mass: {Y_vdot: -5}}\n"
+      "nominal_vehicle: {mass: 4}\n",
+      "x.yaml");
+  ASSERT_TRUE(s.loop.nominal_vehicle.has_value());
+  VehicleParameters expected = scaled(s.loop.plant, 0.8);
+  expected.mass = 4;
+  expect_same(*s.loop.nominal_vehicle, expected, "nominal_vehicle");
+  // An empty block is 0.8 x vehicle, given explicitly.
+  const Scenario e = parse_scenario("nominal_vehicle:\n", "x.yaml");
+  ASSERT_TRUE(e.loop.nominal_vehicle.has_value());
+  expect_same(*e.loop.nominal_vehicle, scaled(VehicleParameters{}, 0.8), "empty block");
+}
+
+TEST(NominalModel, SetCreatesAndEditsTheBlock) {
+  const Scenario s = default_scenario_with({"nominal_vehicle.mass=3", "vehicle.mass=6"});
+  ASSERT_TRUE(s.loop.nominal_vehicle.has_value());
+  EXPECT_EQ(s.loop.nominal_vehicle->mass, 3.0);
+  // The other nominal keys follow the plant as resolved (after every override).
+  EXPECT_EQ(s.loop.nominal_vehicle->inertia_z, 0.9 * 0.8);
+  EXPECT_EQ(ClosedLoop(s.loop).nominal_model().parameters().mass, 3.0);
+  const Scenario d = default_scenario_with({"nominal_vehicle.added_mass.N_rdot=-1"});
+  EXPECT_EQ(d.loop.nominal_vehicle->added_mass.yaw, -1.0);
+  EXPECT_EQ(d.loop.nominal_vehicle->added_mass.surge, -3.3 * 0.8);
+  // A whole block as one flow value.
+  const Scenario f = default_scenario_with({"nominal_vehicle={mass: 2, weight: 30}"});
+  EXPECT_EQ(f.loop.nominal_vehicle->mass, 2.0);
+  EXPECT_EQ(f.loop.nominal_vehicle->weight, 30.0);
+  EXPECT_EQ(override_error({"nominal_vehicle.mas=5"}),
+            "--set nominal_vehicle.mas=5: nominal_vehicle.mas: unknown key; did you mean 'mass'?");
+  EXPECT_TRUE(contains(override_error({"nominal_vehicel.mass=5"}),
+                       "--set nominal_vehicel.mass=5: nominal_vehicel: unknown key; did you mean "
+                       "'nominal_vehicle'?"));
+}
+
+TEST(NominalModel, BadValuesAreRejectedWithTheirKeyAndRange) {
+  EXPECT_EQ(parse_error("nominal_vehicle:\n  mass: -4\n"),
+            "x.yaml:2:9: nominal_vehicle.mass: -4 is out of range; allowed: mass > 0");
+  EXPECT_TRUE(contains(parse_error("nominal_vehicle:\n  linear_damping: {Y_v: 2}\n"),
+                       "x.yaml:2:25: nominal_vehicle.linear_damping.Y_v: 2 is out of range; "
+                       "allowed: Y_v <= 0"));
+  EXPECT_TRUE(contains(parse_error("nominal_vehicle: {quadratic_damping: {N_rr: .nan}}\n"),
+                       "nominal_vehicle.quadratic_damping.N_rr: '.nan' is not a finite number"));
+  EXPECT_EQ(parse_error("nominal_vehicle: 0.8\n"),
+            "x.yaml:1:18: nominal_vehicle: expected a map, found '0.8'");
+  EXPECT_TRUE(contains(parse_error("nominal_vehicle: {added_mass: {roll: 1}}\n"),
+                       "nominal_vehicle.added_mass.roll: unknown key; allowed: X_udot"));
+  EXPECT_TRUE(contains(override_error({"nominal_vehicle.weight=0"}),
+                       "--set nominal_vehicle.weight=0: nominal_vehicle.weight: 0 is out of range; "
+                       "allowed: weight > 0"));
+}
+
+TEST(NominalModel, NominalInertiaMustBePositive) {
+  // At the nominal model's own key ...
+  EXPECT_EQ(parse_error("nominal_vehicle:\n  added_mass: {Z_wdot: 5}\n"),
+            "x.yaml:2:24: nominal_vehicle.added_mass.Z_wdot: 5 makes the nominal inertia m - "
+            "Z_wdot = -0.92 non-positive; allowed: Z_wdot < mass (the inertia matrix M must be "
+            "positive definite)");
+  EXPECT_TRUE(contains(
+      override_error({"nominal_vehicle.inertia_z=1", "nominal_vehicle.added_mass.N_rdot=1"}),
+      "--set nominal_vehicle.added_mass.N_rdot=1: "
+      "nominal_vehicle.added_mass.N_rdot: 1 makes the nominal inertia I_z - "
+      "N_rdot = 0 non-positive"));
+  // ... or, for an added mass the block took from 0.8 x vehicle, at the other key given.
+  EXPECT_TRUE(contains(parse_error("vehicle: {mass: 7, added_mass: {X_udot: 6.9}}\n"
+                                   "nominal_vehicle: {mass: 5}\n"),
+                       "x.yaml:2:25: nominal_vehicle.added_mass.X_udot: 5.5200000000000005 makes "
+                       "the nominal inertia m - X_udot = -0.52 non-positive"));
+}
+
+TEST(NominalModel, ConflictWithNominalScaleIsRejected) {
+  EXPECT_EQ(parse_error("nominal_scale: 0.9\nnominal_vehicle: {mass: 4}\n"),
+            "x.yaml:1:16: nominal_scale: 0.9 conflicts with nominal_vehicle (given at x.yaml:2:1), "
+            "which is the nominal model itself; remove nominal_scale (or set it to 0.8) and give "
+            "the model in nominal_vehicle, or remove nominal_vehicle; allowed: nominal_scale "
+            "(model = nominal_scale x vehicle) or nominal_vehicle (the model's own values), not "
+            "both");
+  EXPECT_TRUE(contains(parse_error("nominal_vehicle: {mass: 4}\n", {"nominal_scale=1"}),
+                       "--set nominal_scale=1: nominal_scale: 1 conflicts with nominal_vehicle "
+                       "(given at x.yaml:1:1)"));
+  EXPECT_TRUE(contains(override_error({"nominal_scale=0.7", "nominal_vehicle.mass=4"}),
+                       "--set nominal_scale=0.7: nominal_scale: 0.7 conflicts with "
+                       "nominal_vehicle (given at --set nominal_vehicle.mass=4)"));
+  // The default value, written out (as in scenarios/paper.yaml), is no conflict.
+  EXPECT_NO_THROW(parse_scenario("nominal_scale: 0.8\nnominal_vehicle: {mass: 4}\n", "x.yaml"));
+  EXPECT_NO_THROW(load_scenario(paper_yaml_path(), {"nominal_vehicle.mass=4"}));
+}
+
+TEST(NominalModel, RoundTripsBitForBit) {
+  // Without the block, to_yaml writes none.
+  EXPECT_EQ(to_yaml(default_scenario()).find("nominal_vehicle"), std::string::npos);
+  Scenario s = default_scenario();
+  VehicleParameters n = scaled(s.loop.plant, 0.1 + 0.7);
+  n.mass = 5.1 / 3.0;
+  n.added_mass.heave = -0.0;
+  n.linear_damping.yaw = -1e-300;
+  s.loop.nominal_vehicle = n;
+  const std::string text = to_yaml(s);
+  EXPECT_NE(text.find("\nnominal_vehicle:\n  mass: "), std::string::npos) << text;
+  const Scenario back = parse_scenario(text, "resolved.yaml");
+  expect_identical(back, s);
+  EXPECT_EQ(to_yaml(back), text);
+  // A partial block comes back whole.
+  const Scenario partial = default_scenario_with({"nominal_vehicle.mass=3"});
+  expect_identical(parse_scenario(to_yaml(partial), "resolved.yaml"), partial);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -29,7 +29,7 @@ struct NamedController {
 /// controllers and a zero reference; use default_scenario() for the paper's.)
 struct Scenario {
   SimulationSettings simulation;
-  /// Plant, nominal scale, thrusters, reference and disturbance. `loop.controller` is unused
+  /// Plant, nominal model, thrusters, reference and disturbance. `loop.controller` is unused
   /// here: each run takes its controller from `controllers`.
   ClosedLoopParameters loop;
   InitialConditions initial;
