@@ -5,9 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
+
+#include "rovsmc/closed_loop.hpp"
+#include "rovsmc/scenario.hpp"
 
 namespace {
 
@@ -142,8 +146,85 @@ TEST(StudyFile, DrawsAreOverridesOfTheBaseScenario) {
 TEST(StudyFile, TheExampleStudyLoadsWithItsBaseRelativeToItself) {
   const Study s = rovsmc::load_study(ROVSMC_SOURCE_DIR "/studies/model_error.yaml");
   EXPECT_EQ(s.total_samples(), 1000);
-  EXPECT_EQ(s.vary.size(), 16u);
+  EXPECT_EQ(s.vary.size(), 15u);
   EXPECT_NE(s.base_file.find("scenarios/paper.yaml"), std::string::npos);
+}
+
+// The example study's model error is per parameter: its plant draws move the plant, never the
+// observer/controller model, which stays Section IV's 0.8 x Table I (as decimals).
+TEST(StudyFile, TheExampleStudyDrawsThePlantAndKeepsTheNominalModelFixed) {
+  const Study s = rovsmc::load_study(ROVSMC_SOURCE_DIR "/studies/model_error.yaml");
+  const rovsmc::VehicleParameters table_one;
+  const rovsmc::VehicleParameters expected = rovsmc::scaled(table_one, 0.8);
+  for (const std::int64_t i : {0, 1, 7, 999}) {
+    SCOPED_TRACE("sample " + std::to_string(i));
+    const rovsmc::Scenario scenario = rovsmc::sample_scenario(s, rovsmc::draw_sample(s, i));
+    ASSERT_TRUE(scenario.loop.nominal_vehicle.has_value());
+    const rovsmc::ClosedLoop loop(scenario.loop);
+    const rovsmc::VehicleParameters& nominal = loop.nominal_model().parameters();
+    const rovsmc::VehicleParameters& plant = scenario.loop.plant;
+    // The same model in every sample: 0.8 x Table I up to the decimals' last bit.
+    EXPECT_NEAR(nominal.mass, expected.mass, 1e-14);
+    EXPECT_EQ(nominal.weight, expected.weight);
+    EXPECT_NEAR(nominal.buoyancy, expected.buoyancy, 1e-14);
+    EXPECT_NEAR(nominal.inertia_z, expected.inertia_z, 1e-14);
+    EXPECT_TRUE(nominal.added_mass.vec().isApprox(expected.added_mass.vec(), 1e-14));
+    EXPECT_TRUE(nominal.linear_damping.vec().isApprox(expected.linear_damping.vec(), 1e-14));
+    EXPECT_TRUE(nominal.quadratic_damping.vec().isApprox(expected.quadratic_damping.vec(), 1e-14));
+    // The plant drawn within +-30 % of Table I, each parameter on its own.
+    EXPECT_NE(plant.mass, table_one.mass);
+    EXPECT_GE(plant.mass / table_one.mass, 0.7);
+    EXPECT_LE(plant.mass / table_one.mass, 1.3);
+    EXPECT_NE(plant.mass / table_one.mass, plant.inertia_z / table_one.inertia_z);
+    EXPECT_NE(plant.added_mass.surge / table_one.added_mass.surge,
+              plant.added_mass.sway / table_one.added_mass.sway);
+    EXPECT_EQ(plant.weight, table_one.weight);
+    EXPECT_EQ(plant.buoyancy, table_one.buoyancy);
+  }
+  // And the model is bitwise the same across samples.
+  const auto nominal_of = [&](std::int64_t i) {
+    return *rovsmc::sample_scenario(s, rovsmc::draw_sample(s, i)).loop.nominal_vehicle;
+  };
+  const rovsmc::VehicleParameters a = nominal_of(3);
+  const rovsmc::VehicleParameters b = nominal_of(500);
+  EXPECT_EQ(a.mass, b.mass);
+  EXPECT_EQ(a.inertia_z, b.inertia_z);
+  EXPECT_EQ(a.added_mass.vec(), b.added_mass.vec());
+  EXPECT_EQ(a.linear_damping.vec(), b.linear_damping.vec());
+  EXPECT_EQ(a.quadratic_damping.vec(), b.quadratic_damping.vec());
+}
+
+// Without nominal_vehicle, the nominal model is nominal_scale x the drawn plant: it moves with
+// every draw (the common-scale model error).
+TEST(StudyFile, WithoutNominalVehicleTheModelFollowsThePlant) {
+  const Study s =
+      parse(kShort + "samples: 3\nvary:\n  vehicle.mass: {scale_uniform: [0.7, 1.3]}\n");
+  for (const std::int64_t i : {0, 1, 2}) {
+    const rovsmc::Scenario scenario = rovsmc::sample_scenario(s, rovsmc::draw_sample(s, i));
+    EXPECT_FALSE(scenario.loop.nominal_vehicle.has_value());
+    EXPECT_EQ(rovsmc::ClosedLoop(scenario.loop).nominal_model().parameters().mass,
+              scenario.loop.plant.mass * 0.8);
+  }
+}
+
+TEST(StudyFile, NominalVehicleKeysCanBeDrawnWhenTheBaseHasTheBlock) {
+  const std::string set =
+      "set: [simulation.duration=1, simulation.settling_time=0.5, nominal_vehicle.mass=4]\n";
+  const Study s =
+      parse(set + "samples: 2\nvary:\n  nominal_vehicle.mass: {scale_uniform: [0.9, 1.1]}\n");
+  const rovsmc::Sample sample = rovsmc::draw_sample(s, 1);
+  const rovsmc::Scenario scenario = rovsmc::sample_scenario(s, sample);
+  EXPECT_EQ(scenario.loop.nominal_vehicle->mass, 4 * std::stod(sample.values[0]));
+  EXPECT_EQ(scenario.loop.plant.mass, 5.1);
+  // Drawing nominal_scale as well is the scenario's conflict: such a sample fails, named.
+  const Study both = parse(set + "samples: 2\nvary:\n  nominal_scale: {uniform: [0.7, 1.3]}\n");
+  try {
+    (void)rovsmc::sample_scenario(both, rovsmc::draw_sample(both, 0));
+    ADD_FAILURE() << "no ScenarioError";
+  } catch (const rovsmc::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("conflicts with nominal_vehicle"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(StudyFile, SweepIsAGridTimesSamples) {
