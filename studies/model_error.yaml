@@ -11,7 +11,7 @@
 # - The disturbance amplitude (all four DOF together) uniform in [0, 0.3] (paper: 0.1).
 #
 # Run: rovsmc study studies/model_error.yaml --threads 2 --out results/model_error
-# (3000 runs of 50 s; about 20 minutes on two cores). See docs/studies.md for the result.
+# (3000 runs of 50 s; about 20 minutes on two idle cores). See docs/studies.md for the result.
 base: ../scenarios/paper.yaml
 controllers: [antsmc, ntsmc, smc]
 samples: 1000
