@@ -31,7 +31,7 @@ struct NamedController {
 /// controllers and a zero reference; use default_scenario() for the paper's.)
 struct Scenario {
   SimulationSettings simulation;
-  /// Plant, nominal scale, thrusters, reference, disturbance and sensor (validated against
+  /// Plant, nominal model, thrusters, reference, disturbance and sensor (validated against
   /// `simulation.step`). `loop.controller` is unused here: each run takes its controller from
   /// `controllers`.
   ClosedLoopParameters loop;
