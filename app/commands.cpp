@@ -26,8 +26,9 @@ void error(const std::string& message) {
 }
 
 Scenario load(const ScenarioSource& source) {
-  return source.file.empty() ? default_scenario_with(source.overrides)
-                             : load_scenario(source.file, source.overrides);
+  const WorkLimits limits = source.force ? WorkLimits::none() : WorkLimits{};
+  return source.file.empty() ? default_scenario_with(source.overrides, limits)
+                             : load_scenario(source.file, source.overrides, limits);
 }
 
 std::string source_name(const ScenarioSource& source) {
@@ -265,9 +266,12 @@ int check_command(const ScenarioSource& source) {
     std::string names;
     for (const NamedController& c : s.controllers) names += (names.empty() ? "" : ", ") + c.name;
     const std::int64_t rows = s.simulation.steps() / s.simulation.log_every() + 1;
-    std::printf("%s: ok: %zu controller(s) (%s); %lld RK4 steps, %lld log rows each\n",
-                source.file.c_str(), s.controllers.size(), names.c_str(),
-                static_cast<long long>(s.simulation.steps()), static_cast<long long>(rows));
+    std::printf(
+        "%s: ok: %zu controller(s) (%s); %lld RK4 steps, %lld log rows (CSV about %.3g MB) "
+        "each\n",
+        source.file.c_str(), s.controllers.size(), names.c_str(),
+        static_cast<long long>(s.simulation.steps()), static_cast<long long>(rows),
+        estimated_csv_bytes(s.simulation) / 1e6);
     return kExitOk;
   } catch (const ScenarioError& e) {
     error(e.what());

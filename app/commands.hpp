@@ -17,6 +17,7 @@ inline constexpr int kExitNumericalFailure = 3;
 struct ScenarioSource {
   std::string file;
   std::vector<std::string> overrides;
+  bool force = false;  ///< lift the work limits (steps, CSV size) of WorkLimits
 };
 
 struct RunOptions {

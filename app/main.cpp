@@ -7,12 +7,19 @@
 
 namespace {
 
+void add_force_option(CLI::App& command, rovsmc::cli::ScenarioSource& source) {
+  command.add_flag("--force", source.force,
+                   "Run even beyond the work limits (1e9 RK4 steps or a 2 GB CSV per "
+                   "controller)");
+}
+
 void add_scenario_options(CLI::App& command, rovsmc::cli::ScenarioSource& source) {
   command.add_option("--scenario", source.file,
                      "Scenario YAML file (default: the paper's Section IV, built in)");
   command.add_option("--set", source.overrides,
                      "Override one scenario key, KEY.PATH=VALUE (repeatable), for example "
                      "--set controllers.ntsmc.law.alpha=7/5");
+  add_force_option(command, source);
 }
 
 }  // namespace
@@ -65,6 +72,7 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand("check", "Validate a scenario file without running it");
   check_cmd->add_option("FILE", check.file, "Scenario YAML file")->required();
   check_cmd->add_option("--set", check.overrides, "Override one scenario key (repeatable)");
+  add_force_option(*check_cmd, check);
 
   StudyOptions study;
   CLI::App* study_cmd = app.add_subcommand(

@@ -1,5 +1,8 @@
 #include "rovsmc/scenario.hpp"
 
+#include "rovsmc/csv_log.hpp"
+
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +15,7 @@
 #include <cstdio>
 #include <functional>
 #include <initializer_list>
+#include <limits>
 #include <map>
 #include <optional>
 #include <span>
@@ -260,10 +264,36 @@ struct OriginSource {
   }
 };
 
+// What one document may hold. A scenario is a few hundred values at most five levels deep;
+// the limits keep a hostile file from exhausting the stack (nesting) or memory (aliases, which
+// the conversion below expands: a few lines of `&a [*b, *b, ...]` make an exponential tree).
+struct DocumentBudget {
+  int depth = 0;
+  std::size_t nodes = 0;
+};
+
 Tree convert(const YAML::Node& node, const OriginSource& from, const Origin& fallback,
-             const std::string& path) {
+             const std::string& path, DocumentBudget& budget) {
   Tree tree;
   tree.origin = from.at(node.Mark(), fallback);
+  if (++budget.nodes > kMaxScenarioValues) {
+    fail(tree.origin, from.source, path,
+         "more than " + std::to_string(kMaxScenarioValues) +
+             " values (counting each use of a YAML alias)",
+         "at most " + std::to_string(kMaxScenarioValues) + " values in a scenario");
+  }
+  if (node.IsSequence() || node.IsMap()) {
+    if (budget.depth >= kMaxScenarioNesting) {
+      fail(tree.origin, from.source, path,
+           "nested more than " + std::to_string(kMaxScenarioNesting) + " levels deep",
+           "at most " + std::to_string(kMaxScenarioNesting) + " levels of lists and maps");
+    }
+  }
+  struct Level {
+    int& depth;
+    explicit Level(int& d) : depth(++d) {}
+    ~Level() { --depth; }
+  } level(budget.depth);
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -278,7 +308,7 @@ Tree convert(const YAML::Node& node, const OriginSource& from, const Origin& fal
       std::size_t i = 0;
       for (const YAML::Node& item : node) {
         tree.children.push_back(
-            convert(item, from, tree.origin, path + "[" + std::to_string(i++) + "]"));
+            convert(item, from, tree.origin, path + "[" + std::to_string(i++) + "]", budget));
       }
       break;
     }
@@ -306,7 +336,7 @@ Tree convert(const YAML::Node& node, const OriginSource& from, const Origin& fal
           fail(key.origin, from.source, key_path, "duplicate key" + first);
         }
         // An empty value (`key:`) is marked at the next token; point at its key instead.
-        Tree value = convert(entry.second, from, key.origin, key_path);
+        Tree value = convert(entry.second, from, key.origin, key_path, budget);
         if (value.kind == Tree::Kind::kNull) value.origin = key.origin;
         tree.keys.push_back(std::move(key));
         tree.children.push_back(std::move(value));
@@ -316,10 +346,26 @@ Tree convert(const YAML::Node& node, const OriginSource& from, const Origin& fal
   return tree;
 }
 
+[[noreturn]] void fail_too_large(std::string_view what, std::size_t bytes) {
+  throw ScenarioError(message(what, "",
+                              "is " + std::to_string(bytes) + " bytes; a scenario is a few KiB",
+                              "at most " + std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)"));
+}
+
 Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind) {
+  if (text.size() > kMaxScenarioBytes) fail_too_large(source, text.size());
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own guard (0.7: about 1000 levels) stops its recursive parser.
+    std::string where(source);
+    if (!e.mark.is_null()) {
+      where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+    }
+    throw ScenarioError(
+        message(where, "", "nested too deeply for the YAML parser",
+                "at most " + std::to_string(kMaxScenarioNesting) + " levels of lists and maps"));
   } catch (const YAML::Exception& e) {
     std::string where(source);
     if (!e.mark.is_null()) {
@@ -340,7 +386,8 @@ Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind
     fail(from.at(documents[1].Mark(), top), source, "",
          "a scenario is one YAML document, found " + std::to_string(documents.size()));
   }
-  Tree root = convert(documents[0], from, top, "");
+  DocumentBudget budget;
+  Tree root = convert(documents[0], from, top, "", budget);
   if (root.kind != Tree::Kind::kMap && root.kind != Tree::Kind::kNull) {
     fail(root.origin, source, "",
          "expected a map of sections (simulation, vehicle, thrusters, ...), found " +
@@ -423,6 +470,19 @@ std::string number_text(double value) {
 std::string rounded(double value) {
   std::array<char, 32> buffer;
   std::snprintf(buffer.data(), buffer.size(), "%.12g", value);
+  return buffer.data();
+}
+
+// A size for a message: "2.4 GB" (decimal units, as disks are sold).
+std::string bytes_text(double bytes) {
+  std::array<char, 32> buffer;
+  if (bytes >= 1e9) {
+    std::snprintf(buffer.data(), buffer.size(), "%.3g GB", bytes / 1e9);
+  } else if (bytes >= 1e6) {
+    std::snprintf(buffer.data(), buffer.size(), "%.3g MB", bytes / 1e6);
+  } else {
+    std::snprintf(buffer.data(), buffer.size(), "%.0f bytes", bytes);
+  }
   return buffer.data();
 }
 
@@ -559,7 +619,7 @@ constexpr std::array<std::string_view, 5> kGainKeys = {"adaptive", "rate", "leak
 // relations between values at the end.
 class Reader {
  public:
-  explicit Reader(std::string_view source) : source_(source) {}
+  Reader(std::string_view source, const WorkLimits& limits) : source_(source), limits_(limits) {}
 
   Scenario scenario(const Tree& root);
 
@@ -686,6 +746,7 @@ class Reader {
   void check_time_constants(const Scenario& s) const;
 
   std::string_view source_;
+  WorkLimits limits_;
   // Where each scalar that takes part in a relation came from, by key path.
   std::map<std::string, Origin, std::less<>> origins_;
 };
@@ -958,6 +1019,17 @@ void Reader::check_simulation(const SimulationSettings& s) const {
                   "at most 2^53 steps");
   }
   check_multiple("simulation.duration", s.duration, s.step);
+  // Work: refused before it starts, so a mistyped step or duration costs nothing.
+  const double steps = std::round(s.duration / s.step);
+  if (steps > limits_.max_steps) {
+    fail_relation(
+        {"simulation.step", "simulation.duration"}, "simulation.step",
+        number_text(s.step) + " makes " + rounded(steps) +
+            " RK4 steps per controller of simulation.duration = " + number_text(s.duration),
+        "at most " + rounded(limits_.max_steps) +
+            " steps per run: increase simulation.step or shorten "
+            "simulation.duration (--force lifts this limit)");
+  }
   if (s.log_interval < s.step) {
     fail_relation(
         {"simulation.log_interval", "simulation.step"}, "simulation.log_interval",
@@ -971,6 +1043,17 @@ void Reader::check_simulation(const SimulationSettings& s) const {
                   "step <= log_interval <= duration");
   }
   check_multiple("simulation.log_interval", s.log_interval, s.step);
+  if (const double bytes = estimated_csv_bytes(s); bytes > limits_.max_csv_bytes) {
+    const double rows = std::floor(steps / std::round(s.log_interval / s.step)) + 1.0;
+    fail_relation({"simulation.log_interval", "simulation.duration", "simulation.step"},
+                  "simulation.log_interval",
+                  number_text(s.log_interval) + " logs " + rounded(rows) +
+                      " rows per controller of simulation.duration = " + number_text(s.duration) +
+                      ", a CSV of about " + bytes_text(bytes),
+                  "at most " + bytes_text(limits_.max_csv_bytes) +
+                      " of CSV per controller: increase simulation.log_interval or shorten "
+                      "simulation.duration (--force lifts this limit)");
+  }
   if (s.settling_time >= s.duration) {
     fail_relation({"simulation.settling_time", "simulation.duration"}, "simulation.settling_time",
                   number_text(s.settling_time) + " is not before the end of the run " +
@@ -1054,6 +1137,9 @@ void Reader::check_time_constants(const Scenario& s) const {
 // Overrides: `KEY.PATH=VALUE` replaces or creates one node of the tree.
 
 void apply_override(Tree& root, const std::string& text, bool seed_controllers) {
+  if (text.size() > kMaxScenarioBytes) {
+    fail_too_large("--set " + text.substr(0, 40) + "...", text.size());
+  }
   const auto bad = [&](std::string_view problem) -> ScenarioError {
     return ScenarioError("--set " + text + ": " + std::string(problem));
   };
@@ -1079,11 +1165,15 @@ void apply_override(Tree& root, const std::string& text, bool seed_controllers) 
   YAML::Node parsed;
   try {
     parsed = YAML::Load(value_text);
+  } catch (const YAML::DeepRecursion&) {
+    throw bad("value nested too deeply; allowed: at most " + std::to_string(kMaxScenarioNesting) +
+              " levels of lists and maps");
   } catch (const YAML::Exception& e) {
     throw bad("invalid YAML value '" + value_text + "': " + e.msg);
   }
   const OriginSource from{Origin::Kind::kOverride, "", text};
-  Tree value = convert(parsed, from, origin, key);
+  DocumentBudget budget;
+  Tree value = convert(parsed, from, origin, key, budget);
 
   // Walk to the target, creating missing maps on the way, then replace or add the target.
   Tree* node = &root;
@@ -1117,9 +1207,9 @@ void apply_override(Tree& root, const std::string& text, bool seed_controllers) 
 }
 
 Scenario parse_tree(Tree root, std::string_view source, const std::vector<std::string>& overrides,
-                    bool seed_controllers) {
+                    bool seed_controllers, const WorkLimits& limits) {
   for (const std::string& o : overrides) apply_override(root, o, seed_controllers);
-  return Reader(source).scenario(root);
+  return Reader(source, limits).scenario(root);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1216,7 +1306,8 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
   return suggestion(name, views);
 }
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                       const WorkLimits& limits) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) {
     throw ScenarioError("cannot read scenario '" + path +
@@ -1225,7 +1316,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   std::string text;
   std::array<char, 8192> buffer;
   std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), file)) > 0) text.append(buffer.data(), n);
+  // Stops one block past the limit: a huge file (or /dev/zero) is refused, never read whole.
+  while (text.size() <= kMaxScenarioBytes &&
+         (n = std::fread(buffer.data(), 1, buffer.size(), file)) > 0) {
+    text.append(buffer.data(), n);
+  }
   const bool failed = std::ferror(file) != 0;
   const int error = errno;
   std::fclose(file);
@@ -1233,18 +1328,36 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     throw ScenarioError("cannot read scenario '" + path +
                         "': " + std::generic_category().message(error));
   }
-  return parse_scenario(text, path, overrides);
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(message(
+        path, "",
+        "is more than " + std::to_string(kMaxScenarioBytes) + " bytes; a scenario is a few KiB",
+        "at most " + std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)"));
+  }
+  return parse_scenario(text, path, overrides, limits);
 }
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
-                        const std::vector<std::string>& overrides) {
+                        const std::vector<std::string>& overrides, const WorkLimits& limits) {
   return parse_tree(load_tree(yaml_text, source_name, Origin::Kind::kFile), source_name, overrides,
-                    /*seed_controllers=*/true);
+                    /*seed_controllers=*/true, limits);
 }
 
-Scenario default_scenario_with(const std::vector<std::string>& overrides) {
+Scenario default_scenario_with(const std::vector<std::string>& overrides,
+                               const WorkLimits& limits) {
   return parse_tree(load_tree(kPaperYaml, kDefaultSource, Origin::Kind::kDefault), kDefaultSource,
-                    overrides, /*seed_controllers=*/false);
+                    overrides, /*seed_controllers=*/false, limits);
+}
+
+WorkLimits WorkLimits::none() {
+  return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+}
+
+double estimated_csv_bytes(const SimulationSettings& s) {
+  const double rows = std::floor(std::round(s.duration / s.step) /
+                                 std::max(1.0, std::round(s.log_interval / s.step))) +
+                      1.0;
+  return static_cast<double>(kCsvHeader.size() + 1) + rows * kCsvBytesPerRow;
 }
 
 std::string to_yaml(const Scenario& s) {

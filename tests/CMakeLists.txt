@@ -36,7 +36,7 @@ set_tests_properties(paper_claims PROPERTIES LABELS claims)
 
 # The command-line contract: exit codes, messages, files.
 if(ROVSMC_BUILD_APPS)
-  add_executable(rovsmc_cli_tests test_cli.cpp)
+  add_executable(rovsmc_cli_tests test_cli.cpp test_reliability_cli.cpp)
   target_link_libraries(rovsmc_cli_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
   target_compile_definitions(rovsmc_cli_tests PRIVATE
     ROVSMC_CLI="$<TARGET_FILE:rovsmc_cli>"

@@ -7,6 +7,7 @@
 // the default scenario (default_scenario_yaml()).
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -49,6 +50,28 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Limits on a scenario's text, checked before or while it is parsed: a real scenario is a few
+/// KiB, five levels deep, a few hundred values.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;  ///< a file or a --set
+inline constexpr int kMaxScenarioNesting = 32;             ///< levels of lists and maps
+inline constexpr std::size_t kMaxScenarioValues = 100000;  ///< YAML nodes, aliases expanded
+
+/// The work one run may ask for, checked with the rest of the scenario so that a mistyped
+/// step, log interval or duration is refused before hours of computing or gigabytes of CSV.
+struct WorkLimits {
+  double max_steps = 1e9;      ///< RK4 steps per controller (about 2 h on one core)
+  double max_csv_bytes = 2e9;  ///< estimated size of one controller's CSV [bytes]
+  /// No limit but the exactness one (2^53 steps), for a run asked for on purpose.
+  static WorkLimits none();
+};
+
+/// Bytes a CSV row is taken to have for the estimate: 42 numbers in shortest round-trip form,
+/// 846 bytes on average over the paper scenario's 50-s run, rounded up.
+inline constexpr double kCsvBytesPerRow = 850.0;
+
+/// Estimated size of one controller's CSV for these settings [bytes].
+double estimated_csv_bytes(const SimulationSettings& settings);
+
 /// The paper's scenario (Section IV, Tables I and II) with the controllers antsmc, ntsmc and
 /// smc. Equal to parsing scenarios/paper.yaml.
 Scenario default_scenario();
@@ -57,17 +80,21 @@ Scenario default_scenario();
 std::string_view default_scenario_yaml();
 
 /// Reads and parses the scenario file at `path`, then applies `overrides` in order (each
-/// `KEY.PATH=VALUE`, VALUE a YAML flow value). Throws ScenarioError.
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+/// `KEY.PATH=VALUE`, VALUE a YAML flow value). A file over kMaxScenarioBytes is refused
+/// unread, and a run beyond `limits` is refused like any other bad value. Throws ScenarioError.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
+                       const WorkLimits& limits = {});
 
 /// Parses scenario text; `source_name` (usually the file name) prefixes error locations.
 /// Missing keys take the paper's values; a `controllers` map replaces the default set.
 /// Throws ScenarioError.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
-                        const std::vector<std::string>& overrides = {});
+                        const std::vector<std::string>& overrides = {},
+                        const WorkLimits& limits = {});
 
 /// The default scenario with `overrides` applied to its YAML text. Throws ScenarioError.
-Scenario default_scenario_with(const std::vector<std::string>& overrides);
+Scenario default_scenario_with(const std::vector<std::string>& overrides,
+                               const WorkLimits& limits = {});
 
 /// A hint for a mistyped name, as the scenario's own messages give it: "; did you mean
 /// 'CLOSEST'?" when a candidate is close (small edit distance, case-insensitive, or `name` a

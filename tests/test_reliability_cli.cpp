@@ -1,0 +1,146 @@
+// The command line under stress: inputs too large or too deep to parse, runs too long to start.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using rovsmc::test::read;
+using rovsmc::test::Result;
+using rovsmc::test::rovsmc;
+
+fs::path fresh_dir(const std::string& name) {
+  return rovsmc::test::fresh_dir("rovsmc_reliability_", name);
+}
+
+fs::path write_file(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path path = dir / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (!fs::is_directory(dir)) return names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void expect_contains(const std::string& text, const std::vector<std::string>& parts) {
+  for (const std::string& p : parts) {
+    EXPECT_NE(text.find(p), std::string::npos) << "missing '" << p << "' in: " << text;
+  }
+}
+
+// Every line of a CSV is complete: it ends with a newline and has the header's 42 columns.
+void expect_complete_rows(const std::string& csv, std::size_t min_rows) {
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n') << "last line truncated";
+  std::size_t rows = 0;
+  for (std::size_t start = 0; start < csv.size();) {
+    const std::size_t end = csv.find('\n', start);
+    ASSERT_NE(end, std::string::npos);
+    EXPECT_EQ(std::count(csv.begin() + static_cast<long>(start),
+                         csv.begin() + static_cast<long>(end), ','),
+              41)
+        << "row " << rows;
+    start = end + 1;
+    ++rows;
+  }
+  EXPECT_GE(rows, 1 + min_rows);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input hardening: refused before any work, exit 2, with the file, the key and the limit.
+
+TEST(Hardening, ScenarioFileOverOneMebibyteIsRefusedUnparsed) {
+  const fs::path dir = fresh_dir("big");
+  std::string text = "simulation: {duration: 1}\n";
+  while (text.size() <= (1u << 20)) text += "# padding padding padding padding padding padding\n";
+  const fs::path file = write_file(dir, "big.yaml", text);
+  const Result r = rovsmc("run --scenario " + file.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_contains(r.output, {"big.yaml", "more than 1048576 bytes", "allowed: at most 1048576"});
+  EXPECT_TRUE(listing(dir / "out").empty());
+}
+
+TEST(Hardening, DeeplyNestedYamlIsRefusedNotACrash) {
+  const fs::path dir = fresh_dir("deep");
+  // Beyond yaml-cpp's own recursion guard (0.7: about 1000 levels; it does not crash) ...
+  const fs::path deepest = write_file(
+      dir, "deepest.yaml", std::string(100000, '[') + "1" + std::string(100000, ']') + "\n");
+  Result r = rovsmc("check " + deepest.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_contains(r.output, {"deepest.yaml:", "nested too deeply", "at most 32 levels"});
+  // ... and within it, but beyond the scenario's limit, with the key path.
+  const fs::path deep = write_file(
+      dir, "deep.yaml", "reference:\n  amplitude: " + std::string(40, '[') + std::string(40, ']'));
+  r = rovsmc("check " + deep.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_contains(r.output, {"deep.yaml:2:", "reference.amplitude", "nested more than 32 levels"});
+  // The same through --set.
+  r = rovsmc("scenario --set 'reference.amplitude=" + std::string(5000, '[') + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_contains(r.output, {"--set reference.amplitude=", "nested"});
+}
+
+TEST(Hardening, AliasExpansionIsBounded) {
+  // "Billion laughs": 9 levels of 10 aliases each would expand to 10^9 values.
+  std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const fs::path dir = fresh_dir("laughs");
+  const fs::path file = write_file(dir, "laughs.yaml", text);
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = rovsmc("check " + file.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_contains(r.output, {"laughs.yaml:", "more than 100000 values"});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+}
+
+TEST(Hardening, TooManyStepsAreRefusedWithTheNumbers) {
+  const fs::path dir = fresh_dir("steps");
+  // 1e6 s at the paper's 0.2 ms: 5e9 RK4 steps per controller.
+  const Result r = rovsmc("run --set simulation.duration=1e6 --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_contains(r.output, {"--set simulation.duration=1e6", "simulation.step", "5000000000",
+                             "RK4 steps", "at most 1000000000", "--force"});
+  EXPECT_TRUE(listing(dir / "out").empty());
+  // --force accepts it (checked, not run).
+  const fs::path file = write_file(dir, "long.yaml", "simulation: {duration: 1.0e6}\n");
+  const Result forced = rovsmc("check --force " + file.string());
+  EXPECT_EQ(forced.status, 0) << forced.output;
+  expect_contains(forced.output, {"5000000000 RK4 steps"});
+}
+
+TEST(Hardening, HugeCsvIsRefusedWithRowsAndBytes) {
+  const fs::path dir = fresh_dir("csv");
+  const fs::path file = write_file(
+      dir, "rows.yaml", "simulation:\n  duration: 100000\n  step: 0.001\n  log_interval: 0.001\n");
+  const Result r = rovsmc("check " + file.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  // 1e8 steps (within the step limit), a row each: about 80 GB.
+  expect_contains(r.output, {"rows.yaml:4:", "simulation.log_interval", "100000001 rows", "85 GB",
+                             "at most 2 GB", "simulation.duration"});
+  EXPECT_EQ(rovsmc("check --force " + file.string()).status, 0);
+}
+
+}  // namespace
