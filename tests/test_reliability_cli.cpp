@@ -1,4 +1,5 @@
-// The command line under stress: inputs too large or too deep to parse, runs too long to start.
+// The command line under stress: inputs too large or too deep to parse, runs too long to start,
+// runs that blow up numerically.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -142,5 +143,52 @@ TEST(Hardening, HugeCsvIsRefusedWithRowsAndBytes) {
                              "at most 2 GB", "simulation.duration"});
   EXPECT_EQ(rovsmc("check --force " + file.string()).status, 0);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Numerical faults: exit 3, the time, the state and the value named, a valid partial CSV.
+
+struct Fault {
+  std::string name;
+  std::string settings;  // --set ...
+  std::string value;     // in the message: "= nan", "= inf" or a finite runaway value
+};
+
+void PrintTo(const Fault& f, std::ostream* os) {
+  *os << f.name;
+}
+
+class NumericalFault : public ::testing::TestWithParam<Fault> {};
+
+TEST_P(NumericalFault, ExitsThreeWithPartialCsvAndDivergedMetrics) {
+  const Fault& f = GetParam();
+  const fs::path dir = fresh_dir("fault_" + f.name);
+  const Result r = rovsmc(
+      "run --controller smc --set simulation.duration=1 --set simulation.settling_time=0.5 " +
+      f.settings + " --out " + dir.string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  expect_contains(r.output,
+                  {"controller 'smc' failed numerically at t = ", f.value, "smc.partial.csv"});
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"metrics.json", "smc.partial.csv"}));
+  expect_complete_rows(read(dir / "smc.partial.csv"), 1);
+  const std::string metrics = read(dir / "metrics.json");
+  expect_contains(metrics, {"\"status\": \"diverged\"", "\"fault\"", "\"time\"", "\"state\""});
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, NumericalFault,
+    ::testing::Values(
+        // A disturbance of 1e300 N overflows the first step's arithmetic: inf - inf.
+        Fault{"nan", "--set disturbance.amplitude=1e300", "at t = 2e-04 s: eta.x = nan"},
+        // An absurd adaptation rate (eq. 41): K grows past the largest double while the
+        // saturated thrusters keep the plant bounded. The runaway guard, which would stop it
+        // at 5e303 first, is opened to 1e308 to reach the overflow.
+        Fault{"infinity",
+              "--set simulation.divergence_limit=1e308 --set 'controllers.smc.law.gain={adaptive: "
+              "true, rate: 1e308, leakage: 1e-308}'",
+              "K.x = inf"},
+        // A disturbance of 1e12 N: finite, beyond simulation.divergence_limit = 1e6 in 5 steps.
+        Fault{"runaway", "--set disturbance.amplitude=1e12",
+              "at t = 0.001 s: nu.u = -4280799433483"}),
+    [](const auto& test_info) { return test_info.param.name; });
 
 }  // namespace
