@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "figures.hpp"
+#include "interrupt.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/metrics_json.hpp"
 #include "rovsmc/output_file.hpp"
@@ -74,6 +75,7 @@ class ProgressLog final : public LogSink {
       std::fflush(stderr);
     }
   }
+  bool stop_requested() const override { return interrupted(); }
   void done() const {
     if (show_) std::fprintf(stderr, "\r\033[K");
   }
@@ -90,8 +92,8 @@ bool stderr_is_terminal() {
   return ::isatty(STDERR_FILENO) == 1;
 }
 
-// Simulates one controller, streaming its CSV to `csv_path`. On a numerical failure the rows
-// so far are kept as NAME.partial.csv and the failure is reported.
+// Simulates one controller, streaming its CSV to `csv_path`. On a numerical failure or an
+// interruption the rows so far are kept as NAME.partial.csv and the reason is reported.
 RunRecord run_one(const Scenario& scenario, const std::string& name,
                   const ControllerParameters& controller, const std::string& csv_path,
                   const std::string& progress_label, bool quiet) {
@@ -109,6 +111,10 @@ RunRecord run_one(const Scenario& scenario, const std::string& name,
   if (result.ok) {
     csv.commit();
     if (!quiet) std::printf("%s: wrote %s (%.2f s)\n", name.c_str(), csv_path.c_str(), seconds);
+  } else if (result.interrupted) {
+    const std::string partial = csv.commit_partial();
+    error("controller '" + name + "' interrupted by " + interrupt_name() +
+          " at t = " + format_double(result.final_time) + " s; rows up to then in " + partial);
   } else {
     const std::string partial = csv.commit_partial();
     error(
@@ -132,6 +138,24 @@ bool all_ok(const std::vector<RunRecord>& records) {
     if (!r.result.ok) return false;
   }
   return true;
+}
+
+// metrics.json, or metrics.partial.json if the command was interrupted (some runs missing or
+// cut short); the other name, from an earlier invocation, is removed so it cannot be taken
+// for this one's. Returns the path written.
+std::string write_metrics(const fs::path& dir, const std::string& json) {
+  const bool partial = interrupted();
+  const fs::path path = dir / (partial ? "metrics.partial.json" : "metrics.json");
+  write_file_atomically(path.string(), json);
+  std::error_code ignored;
+  fs::remove(dir / (partial ? "metrics.json" : "metrics.partial.json"), ignored);
+  return path.string();
+}
+
+int interrupted_status(const std::string& metrics_path) {
+  error(std::string("interrupted by ") + interrupt_name() + "; completed runs and the " +
+        "partial one are in " + metrics_path + " (marked partial)");
+  return interrupted_exit_status();
 }
 
 int figures(const std::string& dir, bool figures_only, bool quiet) {
@@ -165,23 +189,25 @@ int run_command(const RunOptions& options) {
   const fs::path dir(options.out_dir);
   if (!make_directory(dir)) return kExitOutputError;
 
+  install_interrupt_handlers();
   std::vector<RunRecord> records;
+  std::string metrics_path;
   try {
-    for (std::size_t i = 0; i < controllers.size(); ++i) {
+    for (std::size_t i = 0; i < controllers.size() && !interrupted(); ++i) {
       const NamedController& c = *controllers[i];
       const std::string label =
           "[" + std::to_string(i + 1) + "/" + std::to_string(controllers.size()) + "] " + c.name;
       records.push_back(run_one(scenario, c.name, c.parameters, (dir / (c.name + ".csv")).string(),
                                 label, options.quiet));
     }
-    const std::string metrics_path = (dir / "metrics.json").string();
-    write_file_atomically(
-        metrics_path, metrics_json(records, scenario.simulation, source_name(options.scenario)));
-    if (!options.quiet) std::printf("wrote %s\n", metrics_path.c_str());
+    metrics_path = write_metrics(
+        dir, metrics_json(records, scenario.simulation, source_name(options.scenario)));
+    if (!options.quiet && !interrupted()) std::printf("wrote %s\n", metrics_path.c_str());
   } catch (const OutputError& e) {
     error(e.what());
     return kExitOutputError;
   }
+  if (interrupted()) return interrupted_status(metrics_path);
   return all_ok(records) ? kExitOk : kExitNumericalFailure;
 }
 
@@ -208,11 +234,14 @@ int paper_command(const PaperOptions& options) {
   const fs::path data = dir / "data";
   if (!make_directory(data)) return kExitOutputError;
 
+  install_interrupt_handlers();
   std::vector<RunRecord> records;
+  std::string metrics_path;
   try {
     int index = 0;
     for (const bool boundary_layer : {false, true}) {
       for (const NamedController* c : controllers) {
+        if (interrupted()) break;
         ControllerParameters parameters = c->parameters;
         std::string name = c->name;
         if (boundary_layer) {
@@ -224,15 +253,23 @@ int paper_command(const PaperOptions& options) {
                                   label, options.quiet));
       }
     }
-    write_file_atomically((dir / "metrics.json").string(),
-                          metrics_json(records, scenario.simulation, source_name(options.scenario),
-                                       options.boundary_layer));
+    metrics_path =
+        write_metrics(dir, metrics_json(records, scenario.simulation, source_name(options.scenario),
+                                        options.boundary_layer));
   } catch (const OutputError& e) {
     error(e.what());
     return kExitOutputError;
   }
+  if (interrupted()) return interrupted_status(metrics_path);
   if (!all_ok(records)) return kExitNumericalFailure;
   const int status = figures(dir.string(), false, options.quiet);
+  if (interrupted()) {
+    // The simulations and metrics.json are complete; the figures script was stopped too (it
+    // shares the terminal's process group) or finished.
+    error(std::string("interrupted by ") + interrupt_name() + " while drawing the figures; " +
+          "data/ and metrics.json are complete, redraw with `rovsmc plot " + dir.string() + "`");
+    return interrupted_exit_status();
+  }
   if (status == kExitOk && !options.quiet) {
     std::printf("wrote %s, %s and %s\n", (dir / "report.md").string().c_str(),
                 (dir / "figures").string().c_str(), (dir / "metrics.json").string().c_str());

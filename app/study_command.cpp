@@ -6,7 +6,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +22,7 @@
 
 #include "commands.hpp"
 #include "figures.hpp"
+#include "interrupt.hpp"
 #include "rovsmc/output_file.hpp"
 #include "rovsmc/study.hpp"
 
@@ -32,21 +32,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kExitInterrupted = 130;
-
 void error(const std::string& message) {
   std::cerr << "rovsmc: error: " << message << '\n';
 }
 void warning(const std::string& message) {
   std::cerr << "rovsmc: warning: " << message << '\n';
-}
-
-// SIGINT: the first stops launching runs (those running finish); the second kills.
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void on_sigint(int) {
-  g_interrupted.store(true);
-  std::signal(SIGINT, SIG_DFL);
 }
 
 bool read_file(const std::string& path, std::string& out) {
@@ -179,7 +169,7 @@ int finish(const Study& study, const std::vector<RunRow>& rows, const std::strin
     error("interrupted: " + std::to_string(rows.size()) + " of " + std::to_string(total) +
           " runs done; wrote " + (fs::path(dir) / "runs.partial.csv").string() + " and " +
           (fs::path(dir) / "summary.partial.md").string() + " (marked partial)");
-    return kExitInterrupted;
+    return interrupted_exit_status();
   }
   if (!no_plots) plot(dir, quiet);
   if (!quiet) {
@@ -269,7 +259,8 @@ int study_command(const StudyOptions& options) {
   }
   if (rank == 0 && !make_directory(options.out_dir)) return kExitOutputError;
 
-  std::signal(SIGINT, on_sigint);
+  // SIGINT, SIGTERM: the first stops launching runs (those running finish); the second kills.
+  install_interrupt_handlers();
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = static_cast<int>(std::min<std::int64_t>(
       options.threads > 0 ? options.threads : hardware, std::max<std::int64_t>(1, owned.size())));
@@ -279,7 +270,7 @@ int study_command(const StudyOptions& options) {
   std::atomic<std::size_t> next{0};
   std::atomic<long long> runs_done{0};
   const auto worker = [&] {
-    while (!g_interrupted.load()) {
+    while (!interrupted()) {
       const std::size_t j = next.fetch_add(1);
       if (j >= owned.size()) return;
       const Sample sample = draw_sample(study, owned[j]);
@@ -298,7 +289,7 @@ int study_command(const StudyOptions& options) {
     std::vector<std::jthread> pool;
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
     if (progress) {
-      while (runs_done.load() < my_total && !g_interrupted.load()) {
+      while (runs_done.load() < my_total && !interrupted()) {
         draw_progress(
             runs_done.load(), my_total,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -311,7 +302,7 @@ int study_command(const StudyOptions& options) {
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     std::fprintf(stderr, "\n");
   }
-  bool interrupted = g_interrupted.load();
+  bool stopped = interrupted();
   std::string body;
   for (std::size_t j = 0; j < owned.size(); ++j) {
     if (done[j]) body += lines[j];
@@ -320,9 +311,9 @@ int study_command(const StudyOptions& options) {
 #ifdef ROVSMC_HAVE_MPI
   if (mpi) {
     // Rank 0 gathers every rank's rows (text) and whether any was interrupted.
-    int local_interrupted = interrupted ? 1 : 0, any_interrupted = 0;
+    int local_interrupted = stopped ? 1 : 0, any_interrupted = 0;
     MPI_Allreduce(&local_interrupted, &any_interrupted, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    interrupted = any_interrupted != 0;
+    stopped = any_interrupted != 0;
     const int size = static_cast<int>(body.size());
     std::vector<int> sizes(static_cast<std::size_t>(ranks));
     MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -338,7 +329,7 @@ int study_command(const StudyOptions& options) {
     }
     MPI_Gatherv(body.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
                 MPI_COMM_WORLD);
-    if (rank != 0) return interrupted ? kExitInterrupted : kExitOk;
+    if (rank != 0) return stopped ? interrupted_exit_status() : kExitOk;
     body = std::move(all);
   }
 #endif
@@ -358,11 +349,11 @@ int study_command(const StudyOptions& options) {
       std::string csv = runs_csv_header(study);
       for (const RunRow& r : rows) csv += r.line;
       const fs::path dir(options.out_dir);
-      if (interrupted) {
+      if (stopped) {
         write_file_atomically((dir / "runs.partial.csv").string(), csv);
         error("interrupted: shard " + options.shard + " incomplete; wrote " +
               (dir / "runs.partial.csv").string() + " (merge needs complete shards)");
-        return kExitInterrupted;
+        return interrupted_exit_status();
       }
       fs::path parent = fs::path(options.file).parent_path();
       if (parent.empty()) parent = ".";
@@ -381,7 +372,7 @@ int study_command(const StudyOptions& options) {
       return kExitOutputError;
     }
   }
-  return finish(study, rows, options.out_dir, interrupted, options.quiet, options.no_plots);
+  return finish(study, rows, options.out_dir, stopped, options.quiet, options.no_plots);
 }
 
 int study_merge_command(const StudyMergeOptions& options) {

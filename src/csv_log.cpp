@@ -1,5 +1,7 @@
 #include "rovsmc/csv_log.hpp"
 
+#include <cstdio>
+
 namespace rovsmc {
 
 namespace {
@@ -47,21 +49,28 @@ void CsvLog::flush() {
   buffer_.clear();
 }
 
-void CsvLog::commit() {
-  flush();
-  file_.commit();
-}
-
-std::string CsvLog::commit_partial() {
-  flush();
-  std::string target = file_.path();
+std::string partial_csv_path(const std::string& path) {
+  std::string target = path;
   const std::string suffix = ".csv";
   if (target.size() >= suffix.size() &&
       target.compare(target.size() - suffix.size(), suffix.size(), suffix) == 0) {
     target.resize(target.size() - suffix.size());
   }
   target += ".partial.csv";
+  return target;
+}
+
+void CsvLog::commit() {
+  flush();
+  file_.commit();
+  std::remove(partial_csv_path(file_.path()).c_str());  // an older run's, now stale
+}
+
+std::string CsvLog::commit_partial() {
+  flush();
+  const std::string target = partial_csv_path(file_.path());
   file_.commit_as(target);
+  std::remove(file_.path().c_str());  // an older run's complete file is not this run's
   return target;
 }
 

@@ -107,8 +107,8 @@ std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSet
     const SimulationResult& r = run.result;
     const Metrics& m = r.metrics;
     w.open(run.name.c_str());
-    w.string("status", r.ok ? "ok" : "diverged");
-    if (!r.ok) {
+    w.string("status", r.ok ? "ok" : r.interrupted ? "interrupted" : "diverged");
+    if (!r.ok && !r.interrupted) {
       w.open("fault");
       w.number("time", r.fault.time);
       w.string("state", state_name(r.fault.state_index));

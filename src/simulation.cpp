@@ -69,6 +69,14 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
       result.metrics = metrics.finish(x_k, t);
       return result;
     }
+    if (sink != nullptr && (k + 1) % kStopPollSteps == 0 && sink->stop_requested()) {
+      result.ok = false;
+      result.interrupted = true;
+      result.final_state = x;
+      result.final_time = grid_time(k + 1, h);
+      result.metrics = metrics.finish(x_k, t);
+      return result;
+    }
   }
 
   // The last instant: outputs at the final state, logged and counted (no step follows it).

@@ -1,5 +1,5 @@
 // The command line under stress: inputs too large or too deep to parse, runs too long to start,
-// runs that blow up numerically.
+// runs that blow up numerically, and SIGINT / SIGTERM in the middle of a run.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -190,5 +190,99 @@ INSTANTIATE_TEST_SUITE_P(
         Fault{"runaway", "--set disturbance.amplitude=1e12",
               "at t = 0.001 s: nu.u = -4280799433483"}),
     [](const auto& test_info) { return test_info.param.name; });
+
+// ---------------------------------------------------------------------------------------------
+// Signals: the run stops at once, keeps its rows as NAME.partial.csv and metrics.partial.json
+// ("interrupted"), leaves no temporary and exits 128 + the signal.
+
+pid_t spawn(const std::vector<std::string>& arguments) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string cli = ROVSMC_CLI;
+    argv.push_back(cli.data());
+    std::vector<std::string> copy = arguments;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(ROVSMC_CLI, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// True once a file whose name starts with `prefix` exists under `dir` (the run's temporary).
+bool wait_for_file(const fs::path& dir, const std::string& prefix, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    for (const std::string& name : listing(dir)) {
+      if (name.rfind(prefix, 0) == 0) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// The exit status, or -1 if the process had to be killed after `limit`.
+int wait_exit(pid_t pid, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+void expect_no_temporaries(const fs::path& dir) {
+  for (const std::string& name : listing(dir)) {
+    EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+  }
+}
+
+TEST(Signals, SigintDuringRunLeavesExplicitlyPartialFiles) {
+  const fs::path dir = fresh_dir("sigint_run");
+  // 2000 s at 0.2 ms: 10^7 steps, minutes of work; the signal comes long before the end.
+  const pid_t pid = spawn({"run", "-q", "--controller", "antsmc", "--set",
+                           "simulation.duration=2000", "--out", dir.string()});
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for_file(dir, "antsmc.csv.tmp.", std::chrono::seconds(30)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid, std::chrono::seconds(30)), 130);
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"antsmc.partial.csv", "metrics.partial.json"}));
+  expect_complete_rows(read(dir / "antsmc.partial.csv"), 1);
+  expect_contains(read(dir / "metrics.partial.json"), {"\"status\": \"interrupted\""});
+}
+
+TEST(Signals, SigtermDuringPaperLeavesExplicitlyPartialFiles) {
+  const fs::path dir = fresh_dir("sigterm_paper");
+  const pid_t pid =
+      spawn({"paper", "-q", "--set", "simulation.duration=2000", "--out", dir.string()});
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for_file(dir / "data", "antsmc.csv.tmp.", std::chrono::seconds(30)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid, std::chrono::seconds(30)), 143);
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"data", "metrics.partial.json"}));
+  EXPECT_EQ(listing(dir / "data"), (std::vector<std::string>{"antsmc.partial.csv"}));
+  expect_no_temporaries(dir / "data");
+  expect_complete_rows(read(dir / "data" / "antsmc.partial.csv"), 1);
+  expect_contains(read(dir / "metrics.partial.json"), {"\"status\": \"interrupted\""});
+}
+
+TEST(Signals, CompleteRunAfterInterruptedOneRemovesStalePartials) {
+  const fs::path dir = fresh_dir("stale");
+  fs::create_directories(dir);
+  write_file(dir, "smc.partial.csv", "stale\n");
+  write_file(dir, "metrics.partial.json", "{}\n");
+  const Result r = rovsmc(
+      "run -q --controller smc --set simulation.duration=0.1 --set simulation.settling_time=0.05 "
+      "--out " +
+      dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"metrics.json", "smc.csv"}));
+}
 
 }  // namespace

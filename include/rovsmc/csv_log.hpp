@@ -19,16 +19,21 @@ inline constexpr std::string_view kCsvHeader =
 /// Appends one CSV row (with newline) for `row` to `out`.
 void append_csv_row(std::string& out, const LogRow& row);
 
+/// `path` with `.csv` replaced by (or, without it, followed by) `.partial.csv`.
+std::string partial_csv_path(const std::string& path);
+
 /// A LogSink that streams rows to a file through AtomicFile, in blocks of about 1 MiB, so
 /// memory stays flat however long the run.
 class CsvLog final : public LogSink {
  public:
   explicit CsvLog(std::string path);
   void write(const LogRow& row) override;
-  /// Writes the remaining rows and moves the file into place.
+  /// Writes the remaining rows and moves the file into place (removing a stale
+  /// partial_csv_path() of an earlier run).
   void commit();
-  /// As commit(), under `path` with `.csv` replaced by `.partial.csv`, for a run that stopped
-  /// early. Returns the path written.
+  /// As commit(), under partial_csv_path(), for a run that stopped early; removes a complete
+  /// file of an earlier run at `path`, which would otherwise pass for this run's. Returns the
+  /// path written.
   std::string commit_partial();
 
  private:

@@ -35,7 +35,14 @@ class LogSink {
  public:
   virtual ~LogSink() = default;
   virtual void write(const LogRow& row) = 0;
+  /// Polled every kStopPollSteps steps; true stops the run at once, reported as
+  /// SimulationResult::interrupted. For a flag set by a signal handler: keep it cheap.
+  virtual bool stop_requested() const { return false; }
 };
+
+/// How often simulate() asks its sink whether to stop [steps] (0.2 s of simulated time at the
+/// paper's step; milliseconds of wall time).
+inline constexpr std::int64_t kStopPollSteps = 1024;
 
 /// Where and why a run stopped early.
 struct NumericalFault {
@@ -46,15 +53,16 @@ struct NumericalFault {
 
 struct SimulationResult {
   Metrics metrics;
-  bool ok = true;
-  NumericalFault fault;  ///< set when !ok
+  bool ok = true;            ///< ran to the end without a numerical fault
+  bool interrupted = false;  ///< stopped at the sink's request (then !ok, `fault` unset)
+  NumericalFault fault;      ///< set when !ok && !interrupted
   ClosedLoopState final_state;
   double final_time = 0.0;
 };
 
 /// Runs the closed loop from `initial` over the settings' time grid. `sink` may be null.
-/// A numerical fault stops the run and is reported in the result (never thrown); the sink has
-/// then received every row up to the fault.
+/// A numerical fault, or the sink's stop_requested(), stops the run and is reported in the
+/// result (never thrown); the sink has then received every row up to that point.
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink = nullptr);
 
