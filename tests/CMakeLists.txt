@@ -36,11 +36,28 @@ set_tests_properties(paper_claims PROPERTIES LABELS claims)
 
 # The command-line contract: exit codes, messages, files.
 if(ROVSMC_BUILD_APPS)
-  add_executable(rovsmc_cli_tests test_cli.cpp test_reliability_cli.cpp)
+  add_executable(rovsmc_cli_tests test_cli.cpp test_reliability_cli.cpp test_golden.cpp)
   target_link_libraries(rovsmc_cli_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
+  # What the golden files' last bits depend on (tests/golden/BUILD): compiler, build type,
+  # sanitizers and the instruction set -march=native resolves to on this machine.
+  set(_golden_isa "generic")
+  if(ROVSMC_NATIVE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -E -v -x c++ /dev/null
+      OUTPUT_QUIET ERROR_VARIABLE _native_flags RESULT_VARIABLE _native_status)
+    string(REGEX MATCHALL "-march=[^ ']+" _native_march "${_native_flags}")
+    list(REMOVE_ITEM _native_march "-march=native")
+    list(GET _native_march 0 _native_march)
+    string(REGEX MATCHALL " -m[^ ]+" _native_features "${_native_flags}")
+    string(MD5 _native_hash "${_native_features}")
+    string(SUBSTRING "${_native_hash}" 0 12 _native_hash)
+    set(_golden_isa "native(${_native_march} ${_native_hash})")
+  endif()
+  set(ROVSMC_BUILD_SIGNATURE
+    "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${_golden_isa} sanitize=${ROVSMC_SANITIZE}")
   target_compile_definitions(rovsmc_cli_tests PRIVATE
     ROVSMC_CLI="$<TARGET_FILE:rovsmc_cli>"
-    ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROVSMC_BUILD_SIGNATURE="${ROVSMC_BUILD_SIGNATURE}")
   add_dependencies(rovsmc_cli_tests rovsmc_cli)
   gtest_discover_tests(rovsmc_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
