@@ -6,6 +6,9 @@ option(ROVSMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ROVSMC_BUILD_APPS "Build the rovsmc command-line tool" ON)
 option(ROVSMC_NATIVE "Tune for this machine's CPU (-march=native); off for portable packages" ON)
 option(ROVSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(ROVSMC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang++ only)" OFF)
+set(ROVSMC_SANITIZE "" CACHE STRING
+  "Sanitizers for the library and everything linking it, e.g. address,undefined (preset asan)")
 set(ROVSMC_WITH_MPI AUTO CACHE STRING
   "MPI mode of `rovsmc study` (Open MPI): AUTO (if found), ON (required) or OFF")
 set_property(CACHE ROVSMC_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
@@ -60,6 +63,14 @@ target_link_libraries(rovsmc PRIVATE $<BUILD_INTERFACE:rovsmc_build_options>)
 if(ROVSMC_NATIVE)
   target_compile_options(rovsmc PUBLIC -march=native)
 endif()
+# Sanitizers are PUBLIC for the same reason: the runtime must be linked by whatever links a
+# sanitized rovsmc (the CLI, the tests, a find_package consumer). Any error stops the program
+# (-fno-sanitize-recover=all), so a test cannot pass over a finding.
+if(ROVSMC_SANITIZE)
+  target_compile_options(rovsmc PUBLIC -fsanitize=${ROVSMC_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  target_link_options(rovsmc PUBLIC -fsanitize=${ROVSMC_SANITIZE} -fno-sanitize-recover=all)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # Command-line tool
@@ -110,6 +121,11 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rovsmc)
+
+# ---------------------------------------------------------------------------------------------
+if(ROVSMC_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 if(ROVSMC_BUILD_TESTS)

@@ -1,0 +1,116 @@
+# The simulation study of Section IV of Wang, Gu, Gao and Zhu, "Multivariable output feedback
+# adaptive terminal sliding mode control for underwater vehicles": the POLARIS ROV of Table I
+# tracks eta_d = 0.1 sin(0.1 pi t) under the disturbance d = 0.1 sin(0.2 pi t), with a nominal
+# model 20% smaller than the plant, for the three observer-controller pairs of Table II.
+#
+# This is also the built-in default scenario (compiled into src/scenario.cpp; keep the two
+# identical, tests/test_scenario.cpp checks it). In a scenario file every key is optional and
+# takes the value below, except `controllers`: a file's controllers map replaces this set.
+# Per-DOF values (x, y, z, psi or u, v, w, r) are a number for all four or a list of four.
+# Numbers may be fractions such as 9/7. Units are SI, angles in rad unless the key says deg.
+
+simulation:
+  duration: 50                      # [s]; not stated in the paper: 2.5 reference periods
+  step: 0.0002                      # fixed RK4 step [s] (Section IV)
+  log_interval: 0.001               # time between log rows [s], a multiple of step
+  settling_time: 10                 # metrics after this time count as steady state [s]
+  convergence_band: 0.01            # |eta - eta_d| band for the convergence time [m, rad]
+  observer_convergence_band: 0.001  # |eta - eta_hat| band [m, rad]
+  divergence_limit: 1.0e6           # a state component beyond this stops the run
+
+vehicle:                            # Table I (POLARIS ROV), the true plant
+  mass: 5.1                         # m [kg]
+  weight: 50                        # W [N]
+  buoyancy: 50.4                    # W_B [N]
+  inertia_z: 0.9                    # I_z [kg m^2]
+  added_mass:                       # [kg]; N_rdot [kg m^2]
+    X_udot: -3.3
+    Y_vdot: -4.3
+    Z_wdot: -6.4
+    N_rdot: -1.8
+  linear_damping:                   # [kg/s]; N_r [kg m^2/(s rad)]
+    X_u: -11.2
+    Y_v: -13.5
+    Z_w: -16.5
+    N_r: -9.6
+  quadratic_damping:                # X_u|u| ... [kg/m]; N_r|r| [kg m^2/rad^2]
+    X_uu: -3.2
+    Y_vv: -2.7
+    Z_ww: -3.5
+    N_rr: -1.3
+
+thrusters:                          # eq. (7) and Table I
+  angle_deg: 30                     # a, horizontal thrusters to the surge axis [deg]
+  lever_arm: 0.1                    # L, yaw moment arm [m]
+  max_forward: 1.6                  # tau_fmax [N]
+  max_backward: -3.2                # tau_bmax [N]
+  time_constant: 0.2                # propeller lag T_thr [s] (Section IV)
+  saturate: true                    # clamp each command to [max_backward, max_forward]
+
+# Section IV: the observer and the controller use every Table I parameter scaled by 0.8
+# ("20% smaller than those used in ROV's model").
+nominal_scale: 0.8
+
+# Section IV: eta_d = 0.1 sin(0.1 pi t) on all four DOF [m, rad].
+# Each DOF: offset + amplitude sin(2 pi frequency_hz t + phase).
+reference:
+  amplitude: 0.1
+  frequency_hz: 0.05
+  phase: 0
+  offset: 0
+
+# Section IV: d = 0.1 sin(0.2 pi t) on all four DOF, earth-fixed [N, N m].
+disturbance:
+  amplitude: 0.1
+  frequency_hz: 0.1
+  phase: 0
+  offset: 0
+
+# Section IV: eta(0) = -0.2, nu(0) = 0, eta_hat(0) = 0, nu_hat(0) = -0.2.
+initial:
+  eta: -0.2
+  nu: 0
+  eta_hat: 0
+  nu_hat: -0.2
+
+# Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc`, which
+# defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
+# (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).
+controllers:
+  antsmc:                           # ASMO (eq. 36) + adaptive NTSMC law (eqs. 37-41)
+    observer:
+      gamma1: 8
+      filter_time_constant: 0.005   # equivalent-injection low-pass T_f [s], not in the paper
+      gamma2: {adaptive: true, rate: 9, leakage: 0.05, initial: 0}  # p0, eps0, gamma2_hat(0)
+    law:
+      alpha: 9/7
+      beta: 1
+      k1: 1
+      k2: 1
+      phi: 3/7
+      boundary_layer: 0             # Delta of eq. (65); 0 switches with sgn(s)
+      gain: {adaptive: true, rate: 9, leakage: 0.05, initial: 0}    # p, eps, K_hat(0)
+  ntsmc:                            # SMO (eq. 62) + NTSMC (eq. 63)
+    observer:
+      gamma1: 8
+      gamma2: 3
+      filter_time_constant: 0.005
+    law:
+      alpha: 9/7
+      beta: 1
+      k1: 0
+      k2: 0
+      gain: 3                       # K
+      boundary_layer: 0
+  smc:                              # SMO (eq. 62) + SMC (eq. 64)
+    observer:
+      gamma1: 8
+      gamma2: 3
+      filter_time_constant: 0.005
+    law:
+      alpha: 1
+      beta: 1
+      k1: 0
+      k2: 0
+      gain: 3
+      boundary_layer: 0
