@@ -15,6 +15,7 @@ add_executable(rovsmc_unit_tests
   test_scenario.cpp
   test_realtime.cpp
   test_study.cpp
+  test_simulation.cpp
   test_fuzz_inputs.cpp
 )
 target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
