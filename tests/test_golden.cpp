@@ -80,9 +80,10 @@ TEST(Golden, ShortPaperRunMatchesTheCheckedInFiles) {
   if (signature != ROVSMC_BUILD_SIGNATURE) {
     GTEST_SKIP() << "tests/golden/ was made by another build (" << signature << "); this is "
                  << ROVSMC_BUILD_SIGNATURE
-                 << ". The last bits depend on compiler and instruction set; to compare on this "
-                    "machine, run scripts/regenerate-golden here (do not commit that unless "
-                    "this is the reference machine).";
+                 << ". The last bits depend on compiler, build type, sanitizers and instruction "
+                    "set, so only that build compares; scripts/regenerate-golden remakes the "
+                    "files from this machine's release build (commit them only from the "
+                    "reference machine).";
   }
   for (const std::string& f : kGoldenFiles) {
     const std::string golden = read(kGoldenDir / f);

@@ -182,8 +182,12 @@ TEST(StudyCli, MpiRanksGiveTheSameBytes) {
             0);
   for (const char* n : {"1", "2"}) {
     const Result r =
-        run(std::string(ROVSMC_MPIEXEC) + " --allow-run-as-root --oversubscribe -n " + n + " " +
-            ROVSMC_CLI + " study " + study.string() + " -q --no-plots --threads 1 --out " +
+        // Open MPI's runtime leaks at exit, in plugins it has unloaded by then, so that
+        // LeakSanitizer can neither attribute nor suppress it: no leak check under mpiexec
+        // (memory errors and undefined behaviour still stop the ranks; preset asan).
+        run("ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " + std::string(ROVSMC_MPIEXEC) +
+            " --allow-run-as-root --oversubscribe -n " + n + " " + ROVSMC_CLI + " study " +
+            study.string() + " -q --no-plots --threads 1 --out " +
             (dir / (std::string("mpi") + n)).string());
     ASSERT_EQ(r.status, 0) << r.output;
     for (const char* f : {"runs.csv", "summary.json", "summary.md"}) {
