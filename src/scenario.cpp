@@ -3,6 +3,7 @@
 #include "rovsmc/csv_log.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <map>
 #include <optional>
 #include <span>
+#include <sstream>
 #include <system_error>
 #include <utility>
 
@@ -352,11 +354,60 @@ Tree convert(const YAML::Node& node, const OriginSource& from, const Origin& fal
                               "at most " + std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)"));
 }
 
+// Counts the documents of a stream (and where each starts) without building them.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// YAML::LoadAll, bounded. yaml-cpp 0.7 never finishes some invalid streams: after a stray
+// ',' HandleNextDocument() returns one more empty document forever, allocating as it goes
+// (jbeder/yaml-cpp#1040, fixed upstream after 0.8.0 by #1319; found here by
+// fuzz_scenario_yaml, tests/fuzz_regressions/). So the documents are counted first, at most
+// kMaxDocuments, and only the first is built.
+constexpr int kMaxDocuments = 16;
+
+struct Documents {
+  int count = 0;
+  YAML::Node first;   // when count >= 1
+  YAML::Mark second;  // where the second one starts, when count >= 2
+};
+
+Documents load_documents(std::string_view text, std::string_view source) {
+  const std::string copy(text);
+  std::istringstream in(copy);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  Documents out;
+  while (out.count <= kMaxDocuments && parser.HandleNextDocument(counter)) ++out.count;
+  if (out.count > kMaxDocuments) {
+    throw ScenarioError(message(source, "",
+                                "invalid YAML: the parser finds no end to it (more than " +
+                                    std::to_string(kMaxDocuments) +
+                                    " documents; a stray ',' outside [ ] or { } does this)"));
+  }
+  if (out.count >= 1) out.first = YAML::Load(copy);
+  if (out.count >= 2) out.second = counter.starts[1];
+  return out;
+}
+
 Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind) {
   if (text.size() > kMaxScenarioBytes) fail_too_large(source, text.size());
-  std::vector<YAML::Node> documents;
+  Documents documents;
   try {
-    documents = YAML::LoadAll(std::string(text));
+    documents = load_documents(text, source);
   } catch (const YAML::DeepRecursion& e) {
     // yaml-cpp's own guard (0.7: about 1000 levels) stops its recursive parser.
     std::string where(source);
@@ -381,13 +432,13 @@ Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind
   Origin top;
   top.kind = kind;
   if (kind == Origin::Kind::kFile) top.line = top.column = 1;
-  if (documents.empty()) return Tree{Tree::Kind::kNull, top, {}, {}, {}};
-  if (documents.size() > 1) {
-    fail(from.at(documents[1].Mark(), top), source, "",
-         "a scenario is one YAML document, found " + std::to_string(documents.size()));
+  if (documents.count == 0) return Tree{Tree::Kind::kNull, top, {}, {}, {}};
+  if (documents.count > 1) {
+    fail(from.at(documents.second, top), source, "",
+         "a scenario is one YAML document, found " + std::to_string(documents.count));
   }
   DocumentBudget budget;
-  Tree root = convert(documents[0], from, top, "", budget);
+  Tree root = convert(documents.first, from, top, "", budget);
   if (root.kind != Tree::Kind::kMap && root.kind != Tree::Kind::kNull) {
     fail(root.origin, source, "",
          "expected a map of sections (simulation, vehicle, thrusters, ...), found " +

@@ -117,6 +117,20 @@ TEST(Hardening, AliasExpansionIsBounded) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
 }
 
+TEST(Hardening, StrayCommaThatHangsYamlCppIsRefused) {
+  // Found by fuzz_scenario_yaml: yaml-cpp 0.7 loops forever on it, allocating
+  // (jbeder/yaml-cpp#1040); tests/fuzz_regressions/scenario_yaml/ has the fuzzer's input.
+  const fs::path dir = fresh_dir("comma");
+  const fs::path file = write_file(dir, "comma.yaml", ", [a]\n");
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = rovsmc("check " + file.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  expect_contains(r.output, {"comma.yaml: invalid YAML", "stray ','"});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+  const Result set = rovsmc("scenario --set 'reference.amplitude=, [a]'");
+  EXPECT_EQ(set.status, 2) << set.output;
+}
+
 TEST(Hardening, TooManyStepsAreRefusedWithTheNumbers) {
   const fs::path dir = fresh_dir("steps");
   // 1e6 s at the paper's 0.2 ms: 5e9 RK4 steps per controller.
