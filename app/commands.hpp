@@ -1,6 +1,6 @@
 // The rovsmc command-line tool's subcommands. Each returns the process exit status:
 // 0 success, 1 output error (cannot write, figure script failed), 2 bad input,
-// 3 numerical failure of a run.
+// 3 numerical failure of a run, 128 + signal when interrupted (interrupt.hpp).
 #pragma once
 
 #include <string>

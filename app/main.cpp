@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "rovsmc: output-feedback adaptive terminal sliding-mode control of a 4-DOF ROV\n"
       "(Wang, Gu, Gao, Zhu). Exit status: 0 ok, 1 cannot write output, 2 bad input,\n"
-      "3 numerical failure.",
+      "3 numerical failure, 130/143 interrupted by SIGINT/SIGTERM (outputs marked partial).",
       "rovsmc"};
   app.set_version_flag("--version", std::string("rovsmc ") + ROVSMC_VERSION);
   app.require_subcommand(1);
