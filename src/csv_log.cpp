@@ -5,6 +5,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <mutex>
@@ -271,21 +272,28 @@ void CsvLog::write(const LogRow& row) {
   if (batch.count == kBatchRows) w.hand_over();
 }
 
-void CsvLog::commit() {
-  writer_->finish();
-  writer_->file.commit();
-}
-
-std::string CsvLog::commit_partial() {
-  writer_->finish();
-  std::string target = writer_->file.path();
+std::string partial_csv_path(const std::string& path) {
+  std::string target = path;
   const std::string suffix = ".csv";
   if (target.size() >= suffix.size() &&
       target.compare(target.size() - suffix.size(), suffix.size(), suffix) == 0) {
     target.resize(target.size() - suffix.size());
   }
   target += ".partial.csv";
+  return target;
+}
+
+void CsvLog::commit() {
+  writer_->finish();
+  writer_->file.commit();
+  std::remove(partial_csv_path(writer_->file.path()).c_str());  // an older run's, now stale
+}
+
+std::string CsvLog::commit_partial() {
+  writer_->finish();
+  const std::string target = partial_csv_path(writer_->file.path());
   writer_->file.commit_as(target);
+  std::remove(writer_->file.path().c_str());  // an older run's complete file is not this run's
   return target;
 }
 

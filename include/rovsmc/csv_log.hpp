@@ -26,6 +26,9 @@ static_assert(std::count(kCsvHeader.begin(), kCsvHeader.end(), ',') + 1 == kCsvC
 /// Appends one CSV row (with newline) for `row` to `out`.
 void append_csv_row(std::string& out, const LogRow& row);
 
+/// `path` with `.csv` replaced by (or, without it, followed by) `.partial.csv`.
+std::string partial_csv_path(const std::string& path);
+
 /// A LogSink that streams rows to a file through AtomicFile, so memory stays flat however long
 /// the run. write() only copies the row's 42 numbers; a writer thread formats them and writes
 /// the file in blocks of about 1 MiB, so the text formatting runs beside the simulation (on a
@@ -42,10 +45,12 @@ class CsvLog final : public LogSink {
 
   /// Queues one row. Throws OutputError if writing earlier rows failed, or after commit.
   void write(const LogRow& row) override;
-  /// Writes the remaining rows and moves the file into place. Throws OutputError.
+  /// Writes the remaining rows and moves the file into place (removing a stale
+  /// partial_csv_path() of an earlier run). Throws OutputError.
   void commit();
-  /// As commit(), under `path` with `.csv` replaced by `.partial.csv`, for a run that stopped
-  /// early. Returns the path written.
+  /// As commit(), under partial_csv_path(), for a run that stopped early; removes a complete
+  /// file of an earlier run at `path`, which would otherwise pass for this run's. Returns the
+  /// path written.
   std::string commit_partial();
 
  private:
