@@ -18,7 +18,7 @@ median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 
 echo "| duration [s] | log interval [s] | rows | CSV [MB] | wall [s] | user [s] | peak RSS [MB] |"
 echo "|---:|---:|---:|---:|---:|---:|---:|"
-for case in "10 0.001" "50 0.001" "200 0.001" "50 0.0002" "50 0.01" "50 0.1"; do
+for case in "20 0.001" "50 0.001" "200 0.001" "50 0.0002" "50 0.01" "50 0.1"; do
   read -r duration interval <<<"$case"
   : >"$out/times"
   for _ in $(seq "$repeats"); do
