@@ -1239,6 +1239,19 @@ void Reader::check_vehicle(const ClosedLoopParameters& loop) const {
                                  {"Z_wdot", "mass", "m - Z_wdot"},
                                  {"N_rdot", "inertia_z", "I_z - N_rdot"}};
   const VehicleParameters nominal = nominal_parameters(loop);
+  // nominal_scale x plant can overflow a parameter that is finite in the plant (a nominal
+  // block's values are read as finite numbers).
+  const bool nominal_finite = std::isfinite(nominal.mass) && std::isfinite(nominal.weight) &&
+                              std::isfinite(nominal.buoyancy) && std::isfinite(nominal.inertia_z) &&
+                              nominal.added_mass.vec().allFinite() &&
+                              nominal.linear_damping.vec().allFinite() &&
+                              nominal.quadratic_damping.vec().allFinite();
+  if (!nominal_finite) {
+    fail_relation({"nominal_scale"}, "nominal_scale",
+                  number_text(loop.nominal_scale) +
+                      " makes a parameter of the nominal model nominal_scale x vehicle infinite",
+                  "nominal_scale x every vehicle parameter finite (|value| <= 1.8e308)");
+  }
   const Vec4 plant_inertia = VehicleModel(loop.plant).inertia();
   const Vec4 nominal_inertia = VehicleModel(nominal).inertia();
   const Vec4 plant_added = loop.plant.added_mass.vec();

@@ -213,6 +213,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "sensor:\n  rate_hz: 300\n",
                  "",
                  {"s.yaml:2:", "sensor.rate_hz", "simulation.step", "312.5"}},
+        // nominal_scale x plant overflowing used to abort (exit 134) in a sampled run's kernel.
+        BadInput{"nominal_scale_overflow",
+                 "",
+                 "run --set nominal_scale=1e308 --set controllers.antsmc.rate_hz=100",
+                 {"--set nominal_scale=1e308", "nominal_scale", "infinite"}},
         BadInput{"no_subcommand", "", "", {"subcommand"}}),
     [](const auto& test_info) { return test_info.param.name; });
 

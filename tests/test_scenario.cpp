@@ -627,6 +627,14 @@ constexpr const char* kNominalBlock =
     "  linear_damping: {X_u: -8.96, Y_v: -10.8, Z_w: -13.2, N_r: -7.68}\n"
     "  quadratic_damping: {X_uu: -2.56, Y_vv: -2.16, Z_ww: -2.8, N_rr: -1.04}\n";
 
+TEST(NominalModel, AScaleThatOverflowsAParameterIsRejected) {
+  EXPECT_TRUE(
+      contains(parse_error("nominal_scale: 1e308\n"),
+               "x.yaml:1:16: nominal_scale: 1.0e+308 makes a parameter of the nominal model "
+               "nominal_scale x vehicle infinite"));
+  EXPECT_NO_THROW(parse_scenario("nominal_scale: 1e300\n", "x"));
+}
+
 TEST(NominalModel, WithoutNominalVehicleIsTheScaleTimesThePlant) {
   const Scenario s = parse_scenario("vehicle: {mass: 7, linear_damping: {Y_v: -20}}\n", "x.yaml");
   EXPECT_FALSE(s.loop.nominal_vehicle.has_value());
