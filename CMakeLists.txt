@@ -59,6 +59,9 @@ set_target_properties(rovsmc PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME
 add_library(rovsmc_build_options INTERFACE)
 target_compile_options(rovsmc_build_options INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  # packet.hpp's 32-byte vectors are passed and returned only between inline functions; without
+  # AVX (the portable build) GCC and Clang warn that such a return would change the ABI.
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>
   # GCC 12's -Wrestrict misfires on libstdc++'s own std::string operator+ (GCC PR 105329).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   $<$<BOOL:${ROVSMC_WARNINGS_AS_ERRORS}>:-Werror>)

@@ -13,7 +13,10 @@ bool same_bits(double a, double b) {
 }  // namespace
 
 SineSignal::SineSignal(const SineParameters& p)
-    : parameters_(p), omega_(p.frequency_hz * (2.0 * std::numbers::pi)) {
+    : parameters_(p),
+      omega_(p.frequency_hz * (2.0 * std::numbers::pi)),
+      amplitude_omega_(p.amplitude.cwiseProduct(omega_)),
+      minus_amplitude_omega2_((-p.amplitude).cwiseProduct(omega_).cwiseProduct(omega_)) {
   for (int i = 0; i < kDof; ++i) {
     same_angle_[i] = i;
     for (int j = 0; j < i; ++j) {
@@ -26,40 +29,43 @@ SineSignal::SineSignal(const SineParameters& p)
 }
 
 Vec4 SineSignal::value(double t) const {
-  Vec4 sine = Vec4::Zero();
+  SinePhase p;  // the sines alone: value() reads no cosine
   for (int i = 0; i < kDof; ++i) {
-    sine[i] =
-        same_angle_[i] == i ? std::sin(omega_[i] * t + parameters_.phase[i]) : sine[same_angle_[i]];
+    const int j = same_angle_[i];
+    p.sine[i] = j == i ? std::sin(omega_[i] * t + parameters_.phase[i]) : p.sine[j];
   }
-  Vec4 out;
+  return value(p);
+}
+
+SignalSample SineSignal::sample(double t) const {
+  return sample(phase(t));
+}
+
+SinePhase SineSignal::phase(double t) const {
+  SinePhase out;
   for (int i = 0; i < kDof; ++i) {
-    out[i] = parameters_.offset[i] + parameters_.amplitude[i] * sine[i];
+    if (const int j = same_angle_[i]; j != i) {
+      out.sine[i] = out.sine[j];
+      out.cosine[i] = out.cosine[j];
+    } else {
+      const double angle = omega_[i] * t + parameters_.phase[i];
+      out.sine[i] = std::sin(angle);
+      out.cosine[i] = std::cos(angle);
+    }
   }
   return out;
 }
 
-SignalSample SineSignal::sample(double t) const {
-  Vec4 sine = Vec4::Zero();
-  Vec4 cosine = Vec4::Zero();
+SinePhase SineSignal::rotation(double delay) const {
+  SinePhase out;
   for (int i = 0; i < kDof; ++i) {
     if (const int j = same_angle_[i]; j != i) {
-      sine[i] = sine[j];
-      cosine[i] = cosine[j];
+      out.sine[i] = out.sine[j];
+      out.cosine[i] = out.cosine[j];
     } else {
-      const double angle = omega_[i] * t + parameters_.phase[i];
-      sine[i] = std::sin(angle);
-      cosine[i] = std::cos(angle);
+      out.sine[i] = std::sin(omega_[i] * delay);
+      out.cosine[i] = std::cos(omega_[i] * delay);
     }
-  }
-  SignalSample out;
-  for (int i = 0; i < kDof; ++i) {
-    const double s = sine[i];
-    const double c = cosine[i];
-    const double a = parameters_.amplitude[i];
-    const double w = omega_[i];
-    out.value[i] = parameters_.offset[i] + a * s;
-    out.rate[i] = a * w * c;
-    out.acceleration[i] = -a * w * w * s;
   }
   return out;
 }

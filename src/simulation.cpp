@@ -18,11 +18,38 @@ std::int64_t SimulationSettings::log_every() const {
   return static_cast<std::int64_t>(std::llround(log_interval / step));
 }
 
+TimeGrid::TimeGrid(double h) : step_(h), rate_(std::round(1.0 / h)) {
+  divide_ = std::abs(1.0 / h - rate_) <= 1e-9 * rate_;
+}
+
 double grid_time(std::int64_t k, double h) {
-  const double rate = 1.0 / h;
-  const double whole = std::round(rate);
-  if (std::abs(rate - whole) <= 1e-9 * whole) return static_cast<double>(k) / whole;
-  return static_cast<double>(k) * h;
+  return TimeGrid(h).time(k);
+}
+
+StageTimeSignals::StageTimeSignals(const ClosedLoop& loop, double step) : loop_(loop), step_(step) {
+  for (int j = 0; j < static_cast<int>(rotations_.size()); ++j) {
+    const double delay = static_cast<double>(j) * (0.5 * step);
+    rotations_[j] = {loop.reference().rotation(delay), loop.disturbance().rotation(delay)};
+  }
+}
+
+void StageTimeSignals::stage(const Phases& rotation, TimeSignals& signals) const {
+  loop_.time_signals(SineSignal::advanced(anchor_.reference, rotation.reference),
+                     SineSignal::advanced(anchor_.disturbance, rotation.disturbance), signals);
+}
+
+void StageTimeSignals::at_step(std::int64_t k, TimeSignals& start, TimeSignals& middle,
+                               TimeSignals& end) {
+  const std::int64_t offset = k % kAnchorEvery;
+  if (k - offset != anchor_step_) {
+    anchor_step_ = k - offset;
+    const double t = grid_time(anchor_step_, step_);
+    anchor_ = {loop_.reference().phase(t), loop_.disturbance().phase(t)};
+  }
+  const auto j = static_cast<std::size_t>(2 * offset);
+  stage(rotations_[j], start);
+  stage(rotations_[j + 1], middle);
+  stage(rotations_[j + 2], end);
 }
 
 namespace {
@@ -157,6 +184,7 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
   const double h = settings.step;
   const std::int64_t n = settings.steps();
   const std::int64_t log_every = settings.log_every();
+  const TimeGrid grid(h);
 
   SimulationResult result;
   MetricsAccumulator metrics(loop.thrusters(), settings.settling_time, settings.convergence_band,
@@ -165,34 +193,31 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
   ClosedLoopState k1, k2, k3, k4, scratch;
   ClosedLoopOutputs outputs;        // at the start of the current step (stage 1)
   ClosedLoopOutputs stage_outputs;  // stages 2-4, discarded
-  bool first_stage = true;
-  // The time signals of the latest stage time, reused while t stays the same bit for bit:
-  // stage 3 shares stage 2's t + h/2, and the next step's stage 1 shares stage 4's t + h when
-  // that sum is exactly the next grid time.
-  TimeSignals signals;
-  double signals_time = std::numeric_limits<double>::quiet_NaN();
-  const auto rhs = [&](double t, const ClosedLoopState& state, ClosedLoopState& rate) {
-    if (!(t == signals_time)) {
-      loop.time_signals(t, signals);
-      signals_time = t;
-    }
-    controller.rhs(signals, state, rate, first_stage ? outputs : stage_outputs);
-    first_stage = false;
+  // The time signals at the step's three stage times; stages 2 and 3 share t + h/2.
+  StageTimeSignals stage_signals(loop, h);
+  std::array<TimeSignals, 3> signals;
+  int stage = 0;  // RK4 stage 0..3 of the current step
+  const auto rhs = [&](double, const ClosedLoopState& state, ClosedLoopState& rate) {
+    static constexpr int kSignalsOfStage[4] = {0, 1, 1, 2};
+    controller.rhs(signals[kSignalsOfStage[stage]], state, rate,
+                   stage == 0 ? outputs : stage_outputs);
+    ++stage;
   };
 
   for (std::int64_t k = 0; k < n; ++k) {
-    const double t = grid_time(k, h);
+    const double t = grid.time(k);
     measurement.step(k, x);
     controller.sample(k, t, x);
     const ClosedLoopState x_k = x;
-    first_stage = true;
+    stage_signals.at_step(k, signals[0], signals[1], signals[2]);
+    stage = 0;
     rk4_step(rhs, t, h, x, k1, k2, k3, k4, scratch);
     metrics.add(t, x_k, outputs, h);
     if (sink != nullptr && k % log_every == 0) sink->write({t, &x_k, &outputs});
 
     if (const int bad = first_fault(x, settings.divergence_limit); bad >= 0) {
       result.ok = false;
-      result.fault = {grid_time(k + 1, h), bad, x.x[bad]};
+      result.fault = {grid.time(k + 1), bad, x.x[bad]};
       result.final_state = x;
       result.final_time = result.fault.time;
       result.metrics = metrics.finish(x_k, t);
@@ -202,18 +227,19 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
       result.ok = false;
       result.interrupted = true;
       result.final_state = x;
-      result.final_time = grid_time(k + 1, h);
+      result.final_time = grid.time(k + 1);
       result.metrics = metrics.finish(x_k, t);
       return result;
     }
   }
 
   // The last instant: outputs at the final state, logged and counted (no step follows it).
-  const double t_end = grid_time(n, h);
+  const double t_end = grid.time(n);
   measurement.step(n, x);
   controller.sample(n, t_end, x);
-  loop.time_signals(t_end, signals);
-  controller.final_outputs(signals, x, outputs);
+  TimeSignals end_signals;
+  loop.time_signals(t_end, end_signals);
+  controller.final_outputs(end_signals, x, outputs);
   metrics.add(t_end, x, outputs, 0.0);
   if (sink != nullptr && n % log_every == 0) sink->write({t_end, &x, &outputs});
   result.final_state = x;

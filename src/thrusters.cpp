@@ -24,11 +24,6 @@ Thrusters::Thrusters(const ThrusterParameters& p)
       b_pinv_(b_.transpose() * (b_ * b_.transpose()).inverse()),
       inverse_time_constant_(1.0 / p.time_constant) {}
 
-Vec5 Thrusters::clamp(const Vec5& f) const {
-  if (!parameters_.saturate) return f;
-  return f.cwiseMax(parameters_.max_backward).cwiseMin(parameters_.max_forward);
-}
-
 bool Thrusters::at_limit(const Vec5& f_cmd) const {
   if (!parameters_.saturate) return false;
   return (f_cmd.array() >= parameters_.max_forward).any() ||

@@ -4,6 +4,7 @@ include(GoogleTest)
 # Unit tests: facts about the model, the thrusters, the observer, the law and the integrator.
 add_executable(rovsmc_unit_tests
   test_types.cpp
+  test_packet.cpp
   test_vehicle.cpp
   test_thrusters.cpp
   test_signals.cpp

@@ -409,5 +409,43 @@ TEST(ControlLaw, ZeroSurfaceGivesNoSwitchingForce) {
   expect_close(out.tau, expected, "feed-forward on s = 0");
 }
 
+// With the same exponent on every DOF the powers run on four lanes at once (packet.hpp); with
+// different ones, per DOF. Both give the same numbers bit for bit: a law whose last DOF alone
+// has another alpha (or phi) agrees exactly with the uniform one on the first three.
+TEST(ControlLaw, UniformAndPerDofExponentsGiveTheSameBits) {
+  std::mt19937 rng(64);
+  const ControlLawParameters uniform = antsmc_preset().law;  // alpha 9/7, phi 3/7 on all DOF
+  ControlLawParameters other_alpha = uniform;
+  other_alpha.alpha[3] = 11.0 / 7.0;
+  ControlLawParameters other_phi = uniform;
+  other_phi.phi[3] = 0.5;  // std::pow on that DOF
+  ControlLawParameters with_layer = uniform;
+  with_layer.boundary_layer[1] = 0.05;  // and a boundary layer on one DOF
+  ControlLawParameters with_layer_other_alpha = with_layer;
+  with_layer_other_alpha.alpha[3] = 1.5;
+  const ControlLaw a(VehicleModel(nominal_parameters()), uniform);
+  const ControlLaw b(VehicleModel(nominal_parameters()), other_alpha);
+  const ControlLaw c(VehicleModel(nominal_parameters()), other_phi);
+  const ControlLaw d(VehicleModel(nominal_parameters()), with_layer);
+  const ControlLaw e(VehicleModel(nominal_parameters()), with_layer_other_alpha);
+  for (int k = 0; k < 2000; ++k) {
+    const LawState x = random_state(rng);
+    const ControlOutput oa = evaluate(a, x);
+    const ControlOutput ob = evaluate(b, x);
+    const ControlOutput oc = evaluate(c, x);
+    const ControlOutput od = evaluate(d, x);
+    const ControlOutput oe = evaluate(e, x);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(oa.sliding_variable[i], ob.sliding_variable[i]) << i;
+      EXPECT_EQ(oa.sliding_variable[i], oc.sliding_variable[i]) << i;
+      EXPECT_EQ(od.sliding_variable[i], oe.sliding_variable[i]) << i;
+    }
+    // tau mixes the DOF through J^T and the Coriolis terms; heave (i = 2) does not.
+    EXPECT_EQ(oa.tau[2], ob.tau[2]);
+    EXPECT_EQ(oa.tau[2], oc.tau[2]);
+    EXPECT_EQ(od.tau[2], oe.tau[2]);
+  }
+}
+
 }  // namespace
 }  // namespace rovsmc

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
@@ -255,9 +256,92 @@ TEST(TimeSignals, DerivativeWithGivenSignalsIsDerivativeAtT) {
   }
 }
 
-// simulate() reuses the time signals of equal stage times; its state after 2000 steps is the
-// plain RK4 loop's, with every stage evaluated from scratch, bit for bit.
-TEST(TimeSignals, CachedRunIsThePlainRk4LoopBitForBit) {
+// ---- Time signals at the RK4 stage times (StageTimeSignals) ----------------------------------
+
+// The largest difference allowed between a signal from StageTimeSignals and the same signal
+// evaluated directly at the stage time, for a sine of amplitude a and angle omega t: a few
+// rounding errors of a (angle addition, the sample's products), plus the rounding of the angle
+// itself, which std::sin(omega t) suffers too (up to epsilon omega t of an argument near
+// omega t, an error that grows with t in both evaluations).
+double stage_signal_tolerance(double amplitude, double angle) {
+  return 8.0 * kEpsilon * amplitude * std::max(1.0, angle);
+}
+
+void expect_signals_near(const TimeSignals& a, const TimeSignals& b, const ClosedLoop& loop,
+                         double t, const char* stage) {
+  const SineParameters& r = loop.reference().parameters();
+  const SineParameters& d = loop.disturbance().parameters();
+  for (int i = 0; i < kDof; ++i) {
+    const double wr = 2.0 * std::numbers::pi * r.frequency_hz[i];
+    const double wd = 2.0 * std::numbers::pi * d.frequency_hz[i];
+    const double angle_r = wr * t + std::abs(r.phase[i]);
+    const double tol_r = stage_signal_tolerance(r.amplitude[i], angle_r);
+    // The value adds the offset: one more rounding, of the sum.
+    EXPECT_NEAR(a.reference.value[i], b.reference.value[i],
+                tol_r + kEpsilon * std::abs(b.reference.value[i]))
+        << stage << " t = " << t;
+    EXPECT_NEAR(a.reference.rate[i], b.reference.rate[i], tol_r * wr) << stage << " t = " << t;
+    EXPECT_NEAR(a.reference.acceleration[i], b.reference.acceleration[i], tol_r * wr * wr)
+        << stage << " t = " << t;
+    EXPECT_NEAR(a.disturbance[i], b.disturbance[i],
+                stage_signal_tolerance(d.amplitude[i], wd * t + std::abs(d.phase[i])) +
+                    kEpsilon * std::abs(b.disturbance[i]))
+        << stage << " t = " << t;
+  }
+}
+
+bool same_bits(const TimeSignals& a, const TimeSignals& b) {
+  const auto same = [](const Vec4& x, const Vec4& y) {
+    return std::memcmp(x.data(), y.data(), sizeof(double) * kDof) == 0;
+  };
+  return same(a.reference.value, b.reference.value) && same(a.reference.rate, b.reference.rate) &&
+         same(a.reference.acceleration, b.reference.acceleration) &&
+         same(a.disturbance, b.disturbance);
+}
+
+// Section IV's signals and a mixed set (different frequencies, phases and offsets per DOF), at
+// the start of a run and near the end of a 50-s one (the largest angles), against
+// ClosedLoop::time_signals at each stage time.
+TEST(StageTimeSignals, WithinAFewUlpOfTheSignalsAtEveryStageTime) {
+  ClosedLoopParameters mixed;
+  mixed.reference.amplitude = Vec4(0.1, 0.2, 0.05, 0.3);
+  mixed.reference.frequency_hz = Vec4(0.05, 0.11, 0.05, 0.3);
+  mixed.reference.phase = Vec4(0.0, 1.0, 0.0, -0.5);
+  mixed.reference.offset = Vec4(0.0, 1.0, -2.0, 0.25);
+  mixed.disturbance.amplitude = Vec4(0.1, 0.0, 2.0, 0.4);
+  mixed.disturbance.frequency_hz = Vec4(0.1, 0.0, 1.3, 0.1);
+  for (const ClosedLoopParameters& p : {ClosedLoopParameters{}, mixed}) {
+    const ClosedLoop loop(p);
+    const double h = 0.0002;
+    StageTimeSignals stages(loop, h);
+    for (const std::int64_t first : {std::int64_t{0}, std::int64_t{249'000}}) {
+      TimeSignals previous_end;
+      for (std::int64_t k = first; k < first + 1000; ++k) {
+        TimeSignals start, middle, end;
+        stages.at_step(k, start, middle, end);
+        const double t = grid_time(k, h);
+        TimeSignals exact;
+        loop.time_signals(t, exact);
+        if (k % StageTimeSignals::kAnchorEvery == 0) {
+          EXPECT_TRUE(same_bits(start, exact)) << "anchor t = " << t;
+        } else if (k > first) {
+          EXPECT_TRUE(same_bits(start, previous_end)) << "t = " << t;  // one instant, one value
+        }
+        expect_signals_near(start, exact, loop, t, "start");
+        loop.time_signals(t + 0.5 * h, exact);
+        expect_signals_near(middle, exact, loop, t + 0.5 * h, "middle");
+        loop.time_signals(t + h, exact);
+        expect_signals_near(end, exact, loop, t + h, "end");
+        previous_end = end;
+      }
+    }
+  }
+}
+
+// simulate() is the plain RK4 loop over the grid with its stage signals: bit for bit after
+// 2000 steps. And against the loop with every signal evaluated directly at its stage time, the
+// positions agree to well within the 1e-12 relative of docs/performance.md.
+TEST(StageTimeSignals, RunIsThePlainRk4LoopOverTheStageSignals) {
   for (const ControllerParameters& controller : {antsmc_preset(), ntsmc_preset(), smc_preset()}) {
     ClosedLoopParameters p;
     p.controller = controller;
@@ -268,16 +352,29 @@ TEST(TimeSignals, CachedRunIsThePlainRk4LoopBitForBit) {
     const SimulationResult run = simulate(loop, {}, settings);
     ASSERT_TRUE(run.ok);
 
+    StageTimeSignals stages(loop, settings.step);
     ClosedLoopState x = loop.initial_state();
+    ClosedLoopState direct = x;
     ClosedLoopState k1, k2, k3, k4, scratch;
     ClosedLoopOutputs out;
-    const auto rhs = [&](double t, const ClosedLoopState& s, ClosedLoopState& r) {
+    TimeSignals signals[3];
+    int stage = 0;
+    const auto staged = [&](double, const ClosedLoopState& s, ClosedLoopState& r) {
+      static constexpr int kSignalsOfStage[4] = {0, 1, 1, 2};
+      loop.derivative(signals[kSignalsOfStage[stage++]], s, r, out);
+    };
+    const auto at_t = [&](double t, const ClosedLoopState& s, ClosedLoopState& r) {
       loop.derivative(t, s, r, out);
     };
     for (std::int64_t k = 0; k < settings.steps(); ++k) {
-      rk4_step(rhs, grid_time(k, settings.step), settings.step, x, k1, k2, k3, k4, scratch);
+      stages.at_step(k, signals[0], signals[1], signals[2]);
+      stage = 0;
+      rk4_step(staged, grid_time(k, settings.step), settings.step, x, k1, k2, k3, k4, scratch);
+      rk4_step(at_t, grid_time(k, settings.step), settings.step, direct, k1, k2, k3, k4, scratch);
     }
     EXPECT_TRUE(same_bits(x, run.final_state));
+    const Vec4 eta = x.eta();
+    EXPECT_LE((eta - direct.eta()).cwiseAbs().maxCoeff(), 1e-12 * eta.cwiseAbs().maxCoeff());
   }
 }
 

@@ -156,6 +156,13 @@ class ClosedLoop {
 
   /// The reference and the disturbance at t.
   void time_signals(double t, TimeSignals& signals) const;
+  /// The same from the phases of the two signals at one instant (SineSignal::phase):
+  /// time_signals(reference().phase(t), disturbance().phase(t), s) is time_signals(t, s).
+  void time_signals(const SinePhase& reference, const SinePhase& disturbance,
+                    TimeSignals& signals) const {
+    signals.reference = reference_.sample(reference);
+    signals.disturbance = disturbance_.value(disturbance);
+  }
   /// dx/dt at x with the time signals of its instant given, time_signals(t, signals): the same
   /// numbers as derivative(t, x, dx, outputs), bit for bit.
   void derivative(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,

@@ -63,6 +63,12 @@ class ControlLaw {
   // is also 0 where alpha = 1 (SMC: sig(e2)^1 = e2 exactly).
   Eigen::Matrix<int, kDof, 1> alpha_sevenths_;
   Eigen::Matrix<int, kDof, 1> phi_sevenths_;
+  // The same for all four DOF, or 0: the powers then run on the four lanes at once.
+  int uniform_alpha_sevenths_ = 0;
+  int uniform_phi_sevenths_ = 0;
+  bool linear_surface_ = false;   // alpha = 1 on every DOF (SMC)
+  bool power_gain_zero_ = false;  // k2 = 0 on every DOF (NTSMC, SMC)
+  bool boundary_layer_ = false;   // Delta > 0 on some DOF
 };
 
 }  // namespace rovsmc

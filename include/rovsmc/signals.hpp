@@ -32,6 +32,12 @@ struct SignalSample {
   Vec4 acceleration;  ///< d^2/dt^2
 };
 
+/// The sine and cosine of each DOF's angle (omega t + phase, or omega delay) at one instant.
+struct SinePhase {
+  Vec4 sine = Vec4::Zero();
+  Vec4 cosine = Vec4::Ones();
+};
+
 /// Evaluates a per-DOF sine and its analytic derivatives. Immutable.
 class SineSignal {
  public:
@@ -44,9 +50,39 @@ class SineSignal {
   /// Value, rate and acceleration (one sine and one cosine per distinct angle).
   SignalSample sample(double t) const;
 
+  /// sin and cos of omega t + phase, one std::sin and std::cos per distinct angle:
+  /// sample(phase(t)) is sample(t) and value(phase(t)) is value(t), bit for bit.
+  SinePhase phase(double t) const;
+  /// sin and cos of omega delay: the rotation that advances a phase by `delay` [s].
+  SinePhase rotation(double delay) const;
+  /// The phase `rotation` later, by the angle-addition formulas (no trigonometry):
+  /// sin(a + b) = sin a cos b + cos a sin b,  cos(a + b) = cos a cos b - sin a sin b.
+  static SinePhase advanced(const SinePhase& phase, const SinePhase& rotation) {
+    using packet::load;
+    const packet::Real4 s = load(phase.sine), c = load(phase.cosine);
+    const packet::Real4 rs = load(rotation.sine), rc = load(rotation.cosine);
+    return {packet::to_vec4(s * rc + c * rs), packet::to_vec4(c * rc - s * rs)};
+  }
+  /// Value, rate and acceleration at the instant of `phase`: offset + a sin, a omega cos and
+  /// -a omega^2 sin.
+  SignalSample sample(const SinePhase& phase) const {
+    using packet::load;
+    const packet::Real4 s = load(phase.sine);
+    return {packet::to_vec4(load(parameters_.offset) + load(parameters_.amplitude) * s),
+            packet::to_vec4(load(amplitude_omega_) * load(phase.cosine)),
+            packet::to_vec4(load(minus_amplitude_omega2_) * s)};
+  }
+  /// Value at the instant of `phase`.
+  Vec4 value(const SinePhase& phase) const {
+    return packet::to_vec4(packet::load(parameters_.offset) +
+                           packet::load(parameters_.amplitude) * packet::load(phase.sine));
+  }
+
  private:
   SineParameters parameters_;
-  Vec4 omega_;  // 2 pi f [rad/s]
+  Vec4 omega_;                   // 2 pi f [rad/s]
+  Vec4 amplitude_omega_;         // a omega
+  Vec4 minus_amplitude_omega2_;  // (-a omega) omega
   // DOF i takes its sine and cosine from DOF same_angle_[i] <= i, the first with the same
   // frequency and phase (bit for bit: then the angles are equal too). Section IV: all 0.
   Eigen::Matrix<int, kDof, 1> same_angle_;

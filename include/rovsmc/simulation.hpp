@@ -2,6 +2,7 @@
 // accumulating metrics on every step, with a continuous or a sampled-data controller.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "rovsmc/closed_loop.hpp"
@@ -72,8 +73,54 @@ struct SimulationResult {
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink = nullptr);
 
-/// Time of step k on a grid of step h: k / (1/h) when 1/h is an integer (so 0.001 prints as
-/// 0.001), k h otherwise.
+/// The time grid of step h: t_k = k / (1/h) when 1/h is an integer (so 0.001 prints as
+/// 0.001), k h otherwise. The choice is made once, at construction.
+class TimeGrid {
+ public:
+  explicit TimeGrid(double h);
+  double time(std::int64_t k) const {
+    return divide_ ? static_cast<double>(k) / rate_ : static_cast<double>(k) * step_;
+  }
+
+ private:
+  double step_;
+  double rate_;  // round(1/h), used when divide_
+  bool divide_;
+};
+
+/// Time of step k on a grid of step h: TimeGrid(h).time(k).
 double grid_time(std::int64_t k, double h);
+
+/// The time signals (reference, disturbance) at the three stage times of RK4 step k on the
+/// grid t_k = grid_time(k, h): t_k, t_k + h/2 and t_k + h. simulate() takes them from here.
+///
+/// Every kAnchorEvery steps the phases are evaluated with std::sin and std::cos at the anchor
+/// t_a; in between, a stage time is t_a + j h/2, and its phase is the anchor's advanced by the
+/// rotation omega j h/2 (angle addition, SineSignal::advanced), from a table computed once.
+/// Each value is then within a few ulp of the sine at that time, with no error carried from
+/// step to step, for about 1/30 of the trigonometry. Stage 4 of step k and stage 1 of step
+/// k + 1 get the same numbers. No allocation after construction.
+class StageTimeSignals {
+ public:
+  static constexpr int kAnchorEvery = 32;  ///< steps between evaluations by std::sin/std::cos
+
+  StageTimeSignals(const ClosedLoop& loop, double step);
+
+  /// The signals at t_k, t_k + h/2 and t_k + h.
+  void at_step(std::int64_t k, TimeSignals& start, TimeSignals& middle, TimeSignals& end);
+
+ private:
+  struct Phases {
+    SinePhase reference;
+    SinePhase disturbance;
+  };
+  void stage(const Phases& rotation, TimeSignals& signals) const;
+
+  const ClosedLoop& loop_;
+  double step_;
+  std::array<Phases, 2 * kAnchorEvery + 1> rotations_;  // omega j h/2, j = 0 .. 2 kAnchorEvery
+  std::int64_t anchor_step_ = -1;
+  Phases anchor_;
+};
 
 }  // namespace rovsmc

@@ -29,7 +29,10 @@ class Thrusters {
   const Mat54& allocation_pseudoinverse() const { return b_pinv_; }
 
   /// Each command clamped to [max_backward, max_forward] when saturation is on.
-  Vec5 clamp(const Vec5& f) const;
+  Vec5 clamp(const Vec5& f) const {
+    if (!parameters_.saturate) return f;
+    return f.cwiseMax(parameters_.max_backward).cwiseMin(parameters_.max_forward);
+  }
   /// f_cmd = clamp(B+ tau).
   Vec5 allocate(const Vec4& tau) const { return clamp(b_pinv_ * tau); }
   /// True when command i sits at one of its limits (always false without saturation).

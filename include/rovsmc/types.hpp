@@ -12,6 +12,8 @@
 #include <cstring>
 #include <limits>
 
+#include "rovsmc/packet.hpp"
+
 namespace rovsmc {
 
 inline constexpr int kDof = 4;        ///< degrees of freedom: surge, sway, heave, yaw
@@ -68,49 +70,120 @@ inline int exponent_in_sevenths(double a) {
   return 0;
 }
 
-/// x^(1/7) for a normal double x > 0 (see seventh_root). x = m 2^(7k + j), m in [1, 2),
-/// 0 <= j < 7, so x^(1/7) = 2^k y^(1/7) with y = m 2^j in [1, 128): a degree-8 polynomial in m
-/// (Chebyshev fit, 3.8e-9) times 2^(j/7) estimates y^(1/7), one Newton step on r^7 = y (error
-/// 3 e^2 < 5e-17) brings it to about 1 ulp, and 2^k is exact. Written for a short dependency
-/// chain: the polynomial by Estrin's scheme, 1/y off the critical path.
-inline double seventh_root_of_normal(double x) {
+namespace detail {
+
+/// The table of 2^(j/7), j = 0..6, for seventh_root_of_normal.
+inline constexpr double kTwoToSevenths[7] = {1.0,
+                                             1.1040895136738123,
+                                             1.2190136542044754,
+                                             1.3459001926323562,
+                                             1.4859942891369484,
+                                             1.640670712015276,
+                                             1.8114473285278134};
+
+inline double two_to_sevenths(std::uint64_t j) {
+  return kTwoToSevenths[j];
+}
+inline packet::Real4 two_to_sevenths(const packet::Bits4& j) {
+#if defined(__clang__)
+  return packet::Real4{kTwoToSevenths[j[0]], kTwoToSevenths[j[1]], kTwoToSevenths[j[2]],
+                       kTwoToSevenths[j[3]]};
+#else
+  // A two-register permute (AVX-512: one vpermi2pd) instead of four loads.
+  constexpr packet::Real4 kLow = {kTwoToSevenths[0], kTwoToSevenths[1], kTwoToSevenths[2],
+                                  kTwoToSevenths[3]};
+  constexpr packet::Real4 kHigh = {kTwoToSevenths[4], kTwoToSevenths[5], kTwoToSevenths[6], 0.0};
+  return __builtin_shuffle(kLow, kHigh, std::bit_cast<packet::Mask4>(j));
+#endif
+}
+
+/// e 9363 by shifts and additions (9363 = 2^13 + 2^10 + 2^7 + 2^4 + 2^1 + 1): a 64-bit
+/// vector multiply is slow (AVX-512's vpmullq: 15 cycles) or missing (AVX2).
+template <class Bits>
+Bits times_9363(const Bits& e) {
+  const Bits e9 = (e << 3) + e;
+  return ((e9 << 10) + (e << 7)) + ((e9 << 1) + e);
+}
+
+/// x^(1/7) for a normal double x > 0 (see seventh_root): one body for a double and for a
+/// packet of four (Real = double, Bits = std::uint64_t; or packet::Real4, packet::Bits4), the
+/// same operations in the same order, so the four lanes are four scalar roots bit for bit.
+/// x = m 2^(7k + j), m in [1, 2), 0 <= j < 7, so x^(1/7) = 2^k y^(1/7) with y = m 2^j in
+/// [1, 128): a degree-8 polynomial in m (Chebyshev fit, 3.8e-9) times 2^(j/7) estimates
+/// y^(1/7), one Newton step on r^7 = y (error 3 e^2 < 5e-17) brings it to about 1 ulp, and 2^k
+/// is exact. Written for a short dependency chain: the polynomial by Estrin's scheme, 1/y off
+/// the critical path.
+template <class Real, class Bits>
+Real seventh_root_of_normal(const Real& x) {
   constexpr std::uint64_t kMantissa = 0x000F'FFFF'FFFF'FFFFull;
-  const auto bits = std::bit_cast<std::uint64_t>(x);
-  // Biased exponent e + 1023; e + 1029 = 7 (k + 147) + j keeps the division unsigned. The
-  // quotient by 7 as a multiplication (some tunings emit a slow div for a constant divisor),
-  // exact for every exponent (checked at compile time).
-  const auto biased = static_cast<std::uint32_t>(bits >> 52) + 6u;
+  const auto bits = std::bit_cast<Bits>(x);
+  // Biased exponent e + 1023 (the sign bit masked off, so any bit pattern gives j in [0, 7));
+  // e + 1029 = 7 (k + 147) + j keeps the division unsigned. The quotient by 7 as a
+  // multiplication (some tunings emit a slow div for a constant divisor), exact for every
+  // exponent field (checked at compile time).
+  const Bits biased = ((bits >> 52) & 0x7FFu) + 6u;
   static_assert([] {
-    for (std::uint32_t e = 0; e < 2048u + 6u; ++e) {
+    for (std::uint64_t e = 0; e < 2048u + 6u; ++e) {
       if ((e * 9363u) >> 16 != e / 7u) return false;
     }
     return true;
   }());
-  const std::uint32_t quotient = (biased * 9363u) >> 16;  // k + 147
-  const std::uint32_t j = biased - 7u * quotient;
-  const double m = std::bit_cast<double>((bits & kMantissa) | (std::uint64_t{1023} << 52));
-  const double y = std::bit_cast<double>((bits & kMantissa) | (std::uint64_t{1023 + j} << 52));
-  const double m2 = m * m;
-  const double m4 = m2 * m2;
-  const double p01 = 0.7010787819040938 + 0.6565584003994789 * m;
-  const double p23 = -0.7393008633693546 + 0.6649075812394486 * m;
-  const double p45 = -0.4227563282858268 + 0.18306868071028656 * m;
-  const double p67 = -0.05136579443202818 + 0.00842259891666954 * m;
-  const double m_root = (p01 + p23 * m2) + (p45 + p67 * m2) * m4 + -0.00061305318523133 * (m4 * m4);
-  static constexpr double kTwoToSevenths[7] = {1.0,
-                                               1.1040895136738123,
-                                               1.2190136542044754,
-                                               1.3459001926323562,
-                                               1.4859942891369484,
-                                               1.640670712015276,
-                                               1.8114473285278134};  // 2^(j/7)
-  const double r = m_root * kTwoToSevenths[j];
+  const Bits quotient = times_9363(biased) >> 16;  // k + 147
+  const Bits j = biased - ((quotient << 3) - quotient);
+  const Real m = std::bit_cast<Real>((bits & kMantissa) | (std::uint64_t{1023} << 52));
+  const Real y = std::bit_cast<Real>((bits & kMantissa) | ((1023u + j) << 52));
+  const Real m2 = m * m;
+  const Real m4 = m2 * m2;
+  const Real p01 = 0.7010787819040938 + 0.6565584003994789 * m;
+  const Real p23 = -0.7393008633693546 + 0.6649075812394486 * m;
+  const Real p45 = -0.4227563282858268 + 0.18306868071028656 * m;
+  const Real p67 = -0.05136579443202818 + 0.00842259891666954 * m;
+  const Real m_root = (p01 + p23 * m2) + (p45 + p67 * m2) * m4 + -0.00061305318523133 * (m4 * m4);
+  const Real r = m_root * two_to_sevenths(j);
   // Newton on f(r) = r^7 - y: r - r (r^7 / y - 1) / 7, with r^7 / y = r^4 (r^2 (r / y)).
-  const double r2 = r * r;
-  const double ratio = (r2 * r2) * (r2 * (r * (1.0 / y)));
+  const Real r2 = r * r;
+  const Real ratio = (r2 * r2) * (r2 * (r * (1.0 / y)));
   // 2^k (a normal double built from its exponent bits) scales both terms exactly.
-  const double two_to_k = std::bit_cast<double>(std::uint64_t{quotient + 876u} << 52);
+  const Real two_to_k = std::bit_cast<Real>((quotient + 876u) << 52);
   return (r * two_to_k) - ((r * (1.0 / 7.0)) * two_to_k) * (ratio - 1.0);
+}
+
+/// |x|^(n/7) from a = |x| > 0 finite, root = a^(1/7) and n = 7q + m, 0 < m < 7: the fraction
+/// |x|^(m/7) as root^m (m <= 3) or |x| / root^(7-m) (fewer roundings), then q factors of |x|.
+/// Every partial result is a power of |x| between |x|^(m/7) and the result, so none overflows
+/// or underflows unless the result does. One body for a double and a packet of four.
+template <class Real>
+Real power_in_sevenths_of_positive(const Real& a, const Real& r, int n) {
+  Real power;
+  switch (n % 7) {
+    case 1:
+      power = r;
+      break;
+    case 2:
+      power = r * r;
+      break;
+    case 3:
+      power = (r * r) * r;
+      break;
+    case 4:
+      power = a / ((r * r) * r);
+      break;
+    case 5:
+      power = a / (r * r);
+      break;
+    default:  // 6 (n is not a multiple of 7)
+      power = a / r;
+      break;
+  }
+  for (int q = n / 7; q > 0; --q) power = power * a;
+  return power;
+}
+
+}  // namespace detail
+
+/// x^(1/7) for a normal double x > 0 (see detail::seventh_root_of_normal).
+inline double seventh_root_of_normal(double x) {
+  return detail::seventh_root_of_normal<double, std::uint64_t>(x);
 }
 
 /// x^(1/7) for x >= 0, within 2 ulp (tested against a long-double powl); +0, +inf and NaN map
@@ -126,47 +199,27 @@ inline double seventh_root(double x) {
   return x;  // 0, inf, NaN (negative x is outside the contract)
 }
 
+/// seventh_root of each lane (x >= 0), bit for bit the scalar one, without branches.
+inline packet::Real4 seventh_root(const packet::Real4& x) {
+  using packet::broadcast;
+  const packet::Real4 smallest = broadcast(std::numeric_limits<double>::min());
+  const packet::Mask4 subnormal = (x > broadcast(0.0)) & (x < smallest);
+  const packet::Mask4 normal =
+      (x >= smallest) & (x <= broadcast(std::numeric_limits<double>::max()));
+  const packet::Real4 root = detail::seventh_root_of_normal<packet::Real4, packet::Bits4>(
+      packet::select(subnormal, x * 0x1p112, x));
+  return packet::select(normal, root, packet::select(subnormal, root * 0x1p-16, x));
+}
+
 /// |x|^(n/7) for magnitude = |x|, root = seventh_root(magnitude) and 0 < n < 28 not a multiple
-/// of 7. With n = 7q + m: the fraction |x|^(m/7) as root^m (m <= 3) or |x| / root^(7-m) (fewer
-/// roundings), then q factors of |x|. Every partial result is a power of |x| between |x|^(m/7)
-/// and the result, so none overflows or underflows unless the result does. Within 8 ulp of the
-/// exact power wherever that is a normal double (tested); 0, inf and NaN go to std::pow.
+/// of 7 (see detail::power_in_sevenths_of_positive). Within 8 ulp of the exact power wherever
+/// that is a normal double (tested); 0, inf and NaN, and whole exponents, go to std::pow.
 inline double power_in_sevenths(double magnitude, double root, int n) {
-  const double a = magnitude;
-  if (!(a > 0.0 && a <= std::numeric_limits<double>::max())) [[unlikely]] {
-    return std::pow(a, static_cast<double>(n) / 7.0);
+  if (!(magnitude > 0.0 && magnitude <= std::numeric_limits<double>::max()) || n % 7 == 0)
+      [[unlikely]] {
+    return std::pow(magnitude, static_cast<double>(n) / 7.0);
   }
-  const double r = root;
-  switch (n) {  // the exponents of a control law (n < 14) without arithmetic on n
-    case 1:
-      return r;
-    case 2:
-      return r * r;
-    case 3:
-      return (r * r) * r;
-    case 4:
-      return a / ((r * r) * r);
-    case 5:
-      return a / (r * r);
-    case 6:
-      return a / r;
-    case 8:
-      return r * a;
-    case 9:
-      return (r * r) * a;
-    case 10:
-      return ((r * r) * r) * a;
-    case 11:
-      return (a / ((r * r) * r)) * a;
-    case 12:
-      return (a / (r * r)) * a;
-    case 13:
-      return (a / r) * a;
-    default:
-      // Beyond 13: |x|^((n - 7)/7) |x|, down to the cases above; whole numbers go to std::pow.
-      if (n > 14 && n % 7 != 0) return power_in_sevenths(a, r, n - 7) * a;
-      return std::pow(a, static_cast<double>(n) / 7.0);
-  }
+  return detail::power_in_sevenths_of_positive(magnitude, root, n);
 }
 
 /// sig(x)^(n/7) = |x|^(n/7) sgn(x) from root = seventh_root(|x|) (see power_in_sevenths).
@@ -175,15 +228,29 @@ inline double sig_sevenths(double x, double root, int n) {
   return x == 0.0 ? 0.0 : std::copysign(power_in_sevenths(std::abs(x), root, n), x);
 }
 
+/// sig_sevenths of each lane with one n for all four, bit for bit the scalar one: the lanes
+/// whose |x| is 0, inf or NaN (rare: the branch is predictable) are redone by the scalar path.
+inline packet::Real4 sig_sevenths(const packet::Real4& x, const packet::Real4& root, int n) {
+  const packet::Real4 magnitude = packet::abs(x);
+  packet::Real4 out =
+      packet::copysign(detail::power_in_sevenths_of_positive(magnitude, root, n), x);
+  const packet::Mask4 special =
+      ~((magnitude > packet::broadcast(0.0)) &
+        (magnitude <= packet::broadcast(std::numeric_limits<double>::max())));
+  if (packet::any(special) || n % 7 == 0) [[unlikely]] {
+    for (int i = 0; i < 4; ++i) out[i] = sig_sevenths(x[i], root[i], n);
+  }
+  return out;
+}
+
 /// sat(x) = x clamped to [-1, 1] (eq. 65's boundary-layer switching is sat(s / Delta)).
 inline double sat(double x) {
   return std::clamp(x, -1.0, 1.0);
 }
 
+/// Element-wise sgn, without branches (packet.hpp).
 inline Vec4 sgn(const Vec4& x) {
-  Vec4 out;
-  for (int i = 0; i < kDof; ++i) out[i] = sgn(x[i]);
-  return out;
+  return packet::to_vec4(packet::sgn(packet::load(x)));
 }
 
 /// Element-wise sig(x_i)^{a_i}.

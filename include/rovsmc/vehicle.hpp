@@ -51,30 +51,46 @@ class VehicleModel {
 
   /// C(nu), eq. (4), skew-symmetric. **Erratum**: entry (2,4) is +M2 u, not the printed -M2 u.
   Mat4 coriolis(const Vec4& nu) const;
-  /// C(nu) nu without forming the matrix.
-  Vec4 coriolis_times(const Vec4& nu) const;
+  /// C(nu) nu without forming the matrix, with M1 = m - Y_vdot, M2 = m - X_udot.
+  Vec4 coriolis_times(const Vec4& nu) const {
+    const double u = nu[0];
+    const double v = nu[1];
+    const double r = nu[3];
+    return make_vec4(-m1_ * v * r, m2_ * u * r, 0.0, m1_ * v * u - m2_ * u * v);
+  }
 
   /// Diagonal of D(nu) = -diag(X_u + X_u|u| |u|, ...), eq. (5). **Erratum**: |u| and the minus
   /// sign, so that D > 0 with Table I's negative derivatives (Property 1).
-  Vec4 damping(const Vec4& nu) const;
+  Vec4 damping(const Vec4& nu) const {
+    return -(linear_damping_ + quadratic_damping_.cwiseProduct(nu.cwiseAbs()));
+  }
   Mat4 damping_matrix(const Vec4& nu) const { return damping(nu).asDiagonal(); }
 
   /// g = [0, 0, W_B - W, 0]^T, eq. (6): positive buoyancy pushes the vehicle up (z decreasing).
   const Vec4& restoring() const { return restoring_; }
 
   /// C(nu) nu + D(nu) nu + g: every term of the body-frame equation except inertia and input.
-  Vec4 bias_forces(const Vec4& nu) const;
+  Vec4 bias_forces(const Vec4& nu) const {
+    return coriolis_times(nu) + damping(nu).cwiseProduct(nu) + restoring_;
+  }
 
   /// nu_dot = M^-1 (tau_body - C(nu) nu - D(nu) nu - g), with tau_body every applied force.
-  Vec4 acceleration(const Vec4& nu, const Vec4& tau_body) const;
+  Vec4 acceleration(const Vec4& nu, const Vec4& tau_body) const {
+    return inertia_inverse_.cwiseProduct(tau_body - bias_forces(nu));
+  }
+
+  // The state-dependent terms above are inline: they are evaluated several times in every
+  // right-hand side, and a call between functions of the library is not inlined without LTO.
 
  private:
   VehicleParameters parameters_;
   Vec4 inertia_;
   Vec4 inertia_inverse_;
   Vec4 restoring_;
-  double m1_;  // M1 = m - Y_vdot
-  double m2_;  // M2 = m - X_udot
+  Vec4 linear_damping_;     // X_u, Y_v, Z_w, N_r
+  Vec4 quadratic_damping_;  // X_u|u|, Y_v|v|, Z_w|w|, N_r|r|
+  double m1_;               // M1 = m - Y_vdot
+  double m2_;               // M2 = m - X_udot
 };
 
 /// J(psi), eq. (2): body-fixed velocity to earth-fixed rate. Orthogonal, so J^-1 = J^T.
@@ -83,7 +99,11 @@ Mat4 rotation(double psi);
 Mat4 rotation_derivative(double psi);
 
 /// J(psi) v and J(psi)^T v with the sine and cosine of psi given (no trigonometry).
-Vec4 rotate(double c, double s, const Vec4& v);
-Vec4 rotate_transposed(double c, double s, const Vec4& v);
+inline Vec4 rotate(double c, double s, const Vec4& v) {
+  return make_vec4(c * v[0] - s * v[1], s * v[0] + c * v[1], v[2], v[3]);
+}
+inline Vec4 rotate_transposed(double c, double s, const Vec4& v) {
+  return make_vec4(c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2], v[3]);
+}
 
 }  // namespace rovsmc
