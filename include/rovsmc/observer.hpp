@@ -50,8 +50,22 @@ class Observer {
   /// @param eta_measured measured earth-fixed position
   /// @param cos_psi, sin_psi cosine and sine of the measured heading
   /// @param tau_obs body-frame force the observer assumes applied (B f_cmd) [N, N m]
+  /// (Inline: it runs in every RK4 stage of the simulation and of the kernel's sub-steps.)
   void derivative(const ObserverState& state, const Vec4& eta_measured, double cos_psi,
-                  double sin_psi, const Vec4& tau_obs, ObserverState& rate) const;
+                  double sin_psi, const Vec4& tau_obs, ObserverState& rate) const {
+    const double c = cos_psi;
+    const double s = sin_psi;
+    // Position injection gamma1 sgn(eta - eta_hat), earth-fixed.
+    const Vec4 injection = parameters_.gamma1.cwiseProduct(sgn(Vec4(eta_measured - state.eta_hat)));
+    rate.eta_hat = rotate(c, s, state.nu_hat) + injection;
+    // First-order filter: z tracks the low-frequency part of the injection.
+    rate.z = (injection - state.z) * inverse_filter_time_constant_;
+    // Velocity injection gamma2 sgn(z), rotated into the body frame (J^-1 = J^T).
+    const Vec4 velocity_injection =
+        rotate_transposed(c, s, state.gamma2.cwiseProduct(sgn(state.z)));
+    rate.nu_hat = model_.acceleration(state.nu_hat, velocity_injection + tau_obs);
+    rate.gamma2 = parameters_.gamma2.derivative(state.gamma2, state.z);
+  }
 
  private:
   VehicleModel model_;
