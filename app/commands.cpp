@@ -102,7 +102,7 @@ RunRecord run_one(const Scenario& scenario, const std::string& name,
   parameters.sampling = sampling;
   const ClosedLoop loop(parameters);
   const auto start = std::chrono::steady_clock::now();
-  CsvLog csv(csv_path);
+  CsvLog csv(csv_path, !scenario.loop.sensor.ideal());
   ProgressLog log(csv, progress_label, scenario.simulation.duration,
                   !quiet && stderr_is_terminal());
   SimulationResult result = simulate(loop, scenario.initial, scenario.simulation, &log);
@@ -124,7 +124,7 @@ RunRecord run_one(const Scenario& scenario, const std::string& name,
         " (non-finite or beyond simulation.divergence_limit = " +
         format_double(scenario.simulation.divergence_limit) + "); rows up to then in " + partial);
   }
-  return {name, std::move(result)};
+  return {name, std::move(result), sampling};
 }
 
 bool make_directory(const fs::path& dir) {

@@ -32,6 +32,9 @@ HEADER = (
     "gamma2_x,gamma2_y,gamma2_z,gamma2_psi"
 ).split(",")
 
+# Appended by `rovsmc run` when the scenario has a sensor: the measured position.
+MEASURED = ["x_meas", "y_meas", "z_meas", "psi_meas"]
+
 CONTROLLERS = ["antsmc", "ntsmc", "smc"]
 BL_RUNS = [c + "_bl" for c in CONTROLLERS]
 RUNS = CONTROLLERS + BL_RUNS
@@ -216,21 +219,21 @@ class Metrics:
         return None
 
 
-def _loadtxt_message(path, msg):
+def _loadtxt_message(path, msg, header=HEADER):
     """numpy.loadtxt's error as 'FILE:LINE: ...' (its conversion errors count data rows from
     0 and columns from 1; its column-count errors count rows from 1)."""
     import re
     m = re.search(r"could not convert string (.*) to float64 at row (\d+), column (\d+)", msg)
     if m:
         line, col = int(m.group(2)) + 2, int(m.group(3))
-        name = HEADER[col - 1] if 1 <= col <= len(HEADER) else f"#{col}"
+        name = header[col - 1] if 1 <= col <= len(header) else f"#{col}"
         return f"{path}:{line}: malformed: column '{name}' is {m.group(1)}, not a number"
     m = re.search(r"the number of columns changed from (\d+) to (\d+) at row (\d+)", msg)
     if m:
         before, after, row = int(m.group(1)), int(m.group(2)), int(m.group(3))
-        if before != len(HEADER):   # the first data row was the odd one
-            return f"{path}:2: malformed: {before} columns, expected {len(HEADER)}"
-        return f"{path}:{row + 1}: malformed: {after} columns, expected {len(HEADER)}"
+        if before != len(header):   # the first data row was the odd one
+            return f"{path}:2: malformed: {before} columns, expected {len(header)}"
+        return f"{path}:{row + 1}: malformed: {after} columns, expected {len(header)}"
     return f"{path}: malformed data: {msg.split('; use `usecols`')[0].strip()}"
 
 
@@ -248,7 +251,9 @@ class Run:
                 header = f.readline().rstrip("\r\n").split(",")
             except UnicodeDecodeError:
                 raise InputError(f"{path}: not UTF-8 text")
-            if header != HEADER:
+            if header == HEADER + MEASURED:  # a run with a sensor: the readings appended
+                pass
+            elif header != HEADER:
                 if len(header) != len(HEADER):
                     raise InputError(f"{path}:1: malformed header: {len(header)} columns, "
                                      f"expected the {len(HEADER)} of the rovsmc CSV")
@@ -262,18 +267,18 @@ class Run:
             except UnicodeDecodeError:
                 raise InputError(f"{path}: not UTF-8 text")
             except ValueError as e:
-                raise InputError(_loadtxt_message(path, str(e)))
+                raise InputError(_loadtxt_message(path, str(e), header))
         if a.shape[0] == 0:
             raise InputError(f"{path}: malformed: no data rows after the header")
-        if a.shape[1] != len(HEADER):
+        if a.shape[1] != len(header):
             raise InputError(f"{path}:2: malformed: {a.shape[1]} columns, expected "
-                             f"{len(HEADER)}")
+                             f"{len(header)}")
         if a.shape[0] < 2:
             raise InputError(f"{path}: malformed: one data row, need at least 2")
         bad = ~np.isfinite(a)
         if bad.any():
             r, col = np.argwhere(bad)[0]
-            raise InputError(f"{path}:{r + 2}: malformed: column '{HEADER[col]}' is not finite")
+            raise InputError(f"{path}:{r + 2}: malformed: column '{header[col]}' is not finite")
         t = a[:, 0]
         if t[0] != 0.0 or not (np.diff(t) > 0).all():
             raise InputError(f"{path}: malformed: t must start at 0 and increase")
@@ -283,7 +288,7 @@ class Run:
                              f"duration = {fmt(metrics.duration)} s (stale or partial file?)")
         self.a = a
         self.t = t
-        self.col = {h: i for i, h in enumerate(HEADER)}
+        self.col = {h: i for i, h in enumerate(header)}
 
     def __getitem__(self, name):
         return self.a[:, self.col[name]]

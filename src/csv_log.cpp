@@ -14,8 +14,8 @@
 namespace rovsmc {
 
 namespace {
-constexpr std::size_t kBlock = 1 << 20;  // bytes written to the file at a time
-constexpr int kColumns = kCsvColumns;
+constexpr std::size_t kBlock = 1 << 20;               // bytes written to the file at a time
+constexpr int kColumns = kCsvColumnsWithMeasurement;  // the most a row can have
 // Room for one number: the longest shortest-round-trip double, "-2.2250738585072014e-308", is
 // 24 characters; 32 leaves to_chars a margin it never uses.
 constexpr std::size_t kNumberRoom = 32;
@@ -38,12 +38,12 @@ char* write_number(char* p, double value) {
   return std::to_chars(p, p + kNumberRoom, value).ptr;
 }
 
-// The numbers of one row in the column order of kCsvHeader.
+// The numbers of one row in the column order of kCsvHeader (and kCsvMeasuredColumns).
 struct RowValues {
   double v[kColumns];
 };
 
-RowValues row_values(const LogRow& row) {
+RowValues row_values(const LogRow& row, bool measured) {
   const ClosedLoopState& x = *row.state;
   const ClosedLoopOutputs& o = *row.outputs;
   RowValues out;
@@ -62,24 +62,35 @@ RowValues row_values(const LogRow& row) {
   put(o.sliding_variable);
   put(x.switching_gain());
   put(x.gamma2());
+  if (measured) {
+    if (row.measured != nullptr) {
+      put(*row.measured);
+    } else {
+      put(x.eta());
+    }
+  }
   return out;
 }
 
 // One row, newline included, into at least kMaxRow bytes at `p`; returns its end. Formats
 // straight into the output buffer: no per-number std::string appends or capacity checks.
-char* write_row(char* p, const RowValues& row) {
-  for (int c = 0; c < kColumns; ++c) {
+char* write_row(char* p, const RowValues& row, int columns) {
+  for (int c = 0; c < columns; ++c) {
     if (c > 0) *p++ = ',';
     p = write_number(p, row.v[c]);
   }
   *p++ = '\n';
   return p;
 }
+
+int column_count(bool measured) {
+  return measured ? kCsvColumnsWithMeasurement : kCsvColumns;
+}
 }  // namespace
 
-void append_csv_row(std::string& out, const LogRow& row) {
+void append_csv_row(std::string& out, const LogRow& row, bool measured) {
   char text[kMaxRow];
-  out.append(text, write_row(text, row_values(row)));
+  out.append(text, write_row(text, row_values(row, measured), column_count(measured)));
 }
 
 namespace {
@@ -90,9 +101,15 @@ namespace {
 // same characters as write_row, without formatting them again.
 class BlockFormatter {
  public:
-  explicit BlockFormatter(AtomicFile& file) : file_(file), block_(new char[kBlock + kMaxRow]) {
+  BlockFormatter(AtomicFile& file, bool measured)
+      : file_(file), block_(new char[kBlock + kMaxRow]), columns_(column_count(measured)) {
     std::memcpy(block_.get(), kCsvHeader.data(), kCsvHeader.size());
     used_ = kCsvHeader.size();
+    if (measured) {
+      block_[used_++] = ',';
+      std::memcpy(block_.get() + used_, kCsvMeasuredColumns.data(), kCsvMeasuredColumns.size());
+      used_ += kCsvMeasuredColumns.size();
+    }
     block_[used_++] = '\n';
   }
 
@@ -102,7 +119,7 @@ class BlockFormatter {
     const char* left = nullptr;  // text of the previous number in this row
     std::size_t left_length = 0;
     std::uint64_t left_bits = 0;
-    for (int c = 0; c < kColumns; ++c) {
+    for (int c = 0; c < columns_; ++c) {
       if (c > 0) *p++ = ',';
       const auto bits = std::bit_cast<std::uint64_t>(values.v[c]);
       PreviousNumber& above = previous_[c];
@@ -145,11 +162,12 @@ class BlockFormatter {
   AtomicFile& file_;
   std::unique_ptr<char[]> block_;  // one block plus room for the longest row
   std::size_t used_ = 0;
+  int columns_;
   PreviousNumber previous_[kColumns];
 };
 
 constexpr int kBatches = 4;      // batches of rows in flight between write() and the thread
-constexpr int kBatchRows = 512;  // rows per batch (172 KB of numbers)
+constexpr int kBatchRows = 512;  // rows per batch (188 KB of numbers)
 
 }  // namespace
 
@@ -162,7 +180,8 @@ struct CsvLog::Writer {
     int count = 0;
   };
 
-  explicit Writer(std::string path) : file(std::move(path)) {}
+  Writer(std::string path, bool with_measurement)
+      : file(std::move(path)), measured(with_measurement) {}
   ~Writer() { stop(); }
 
   void run();        // the thread
@@ -171,6 +190,7 @@ struct CsvLog::Writer {
   void stop();       // join without caring for errors (destruction)
 
   AtomicFile file;
+  const bool measured;  // rows end with the measured position
   Batch batches[kBatches];
   int filling = 0;       // the batch write() fills (write()'s alone)
   bool stopped = false;  // finish() ran (write()'s side)
@@ -187,7 +207,7 @@ struct CsvLog::Writer {
 };
 
 void CsvLog::Writer::run() {
-  BlockFormatter out(file);
+  BlockFormatter out(file, measured);
   bool failed = false;
   for (;;) {
     int index = 0;
@@ -258,7 +278,8 @@ void CsvLog::Writer::stop() {
   thread.join();
 }
 
-CsvLog::CsvLog(std::string path) : writer_(std::make_unique<Writer>(std::move(path))) {
+CsvLog::CsvLog(std::string path, bool measured)
+    : writer_(std::make_unique<Writer>(std::move(path), measured)) {
   writer_->thread = std::thread([w = writer_.get()] { w->run(); });
 }
 
@@ -268,7 +289,7 @@ void CsvLog::write(const LogRow& row) {
   Writer& w = *writer_;
   if (w.stopped) throw OutputError("write to closed file '" + w.file.path() + "'");
   Writer::Batch& batch = w.batches[w.filling];
-  batch.rows[batch.count++] = row_values(row);
+  batch.rows[batch.count++] = row_values(row, w.measured);
   if (batch.count == kBatchRows) w.hand_over();
 }
 

@@ -108,6 +108,15 @@ std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSet
     const Metrics& m = r.metrics;
     w.open(run.name.c_str());
     w.string("status", r.ok ? "ok" : r.interrupted ? "interrupted" : "diverged");
+    w.open("sampling");
+    if (run.sampling.sampled()) {
+      w.string("mode", "sampled");
+      w.number("rate_hz", run.sampling.rate_hz);
+      w.number("substeps", run.sampling.resolved_substeps(settings.step));
+    } else {
+      w.string("mode", "continuous");
+    }
+    w.close();
     if (!r.ok && !r.interrupted) {
       w.open("fault");
       w.number("time", r.fault.time);

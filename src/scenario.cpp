@@ -1667,11 +1667,7 @@ std::string to_yaml(const Scenario& s) {
     e.line(3, "gain", yaml_gain(l.gain));
     if (c.sampling.sampled()) {  // continuous controllers have no rate_hz key
       e.line(2, "rate_hz", number_text(c.sampling.rate_hz));
-      const int substeps =
-          c.sampling.substeps > 0
-              ? c.sampling.substeps
-              : static_cast<int>(std::llround(1.0 / (c.sampling.rate_hz * s.simulation.step)));
-      e.line(2, "substeps", std::to_string(substeps));
+      e.line(2, "substeps", std::to_string(c.sampling.resolved_substeps(s.simulation.step)));
     }
   }
   return e.take();

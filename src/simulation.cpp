@@ -88,6 +88,8 @@ class Measurement {
   }
   const PositionMeasurement& held() const { return held_; }
   Vec4 position(const ClosedLoopState& x) const { return ideal_ ? Vec4(x.eta()) : held_.eta; }
+  // For LogRow::measured: the reading, or null with the ideal sensor.
+  const Vec4* logged() const { return ideal_ ? nullptr : &held_.eta; }
 
  private:
   bool ideal_;
@@ -128,8 +130,7 @@ class SampledController {
                     const InitialConditions& initial, double step)
       : loop_(loop),
         measurement_(measurement),
-        every_(std::max<std::int64_t>(
-            1, std::llround(1.0 / (loop.parameters().sampling.rate_hz * step)))),
+        every_(loop.parameters().sampling.period_steps(step)),
         kernel_(kernel_parameters(loop, step, every_)) {
     kernel_.reset(initial.eta_hat, initial.nu_hat);
   }
@@ -166,7 +167,7 @@ class SampledController {
     k.thrusters = p.thrusters;
     k.controller = p.controller;
     k.period = static_cast<double>(every) * step;  // exactly `every` plant steps
-    k.substeps = p.sampling.substeps > 0 ? p.sampling.substeps : static_cast<int>(every);
+    k.substeps = p.sampling.resolved_substeps(step);
     return k;
   }
 
@@ -213,7 +214,9 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
     stage = 0;
     rk4_step(rhs, t, h, x, k1, k2, k3, k4, scratch);
     metrics.add(t, x_k, outputs, h);
-    if (sink != nullptr && k % log_every == 0) sink->write({t, &x_k, &outputs});
+    if (sink != nullptr && k % log_every == 0) {
+      sink->write({t, &x_k, &outputs, measurement.logged()});
+    }
 
     if (const int bad = first_fault(x, settings.divergence_limit); bad >= 0) {
       result.ok = false;
@@ -241,7 +244,9 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
   loop.time_signals(t_end, end_signals);
   controller.final_outputs(end_signals, x, outputs);
   metrics.add(t_end, x, outputs, 0.0);
-  if (sink != nullptr && n % log_every == 0) sink->write({t_end, &x, &outputs});
+  if (sink != nullptr && n % log_every == 0) {
+    sink->write({t_end, &x, &outputs, measurement.logged()});
+  }
   result.final_state = x;
   result.final_time = t_end;
   result.metrics = metrics.finish(x, t_end);

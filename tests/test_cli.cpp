@@ -275,4 +275,54 @@ TEST(Cli, SampledControllerRunsRoundTripsAndFailsLikeAContinuousOne) {
   EXPECT_EQ(listing(c), (std::vector<std::string>{"metrics.json", "smc.partial.csv"}));
 }
 
+// metrics.json says how each controller ran: continuous, or sampled with its rate and the
+// resolved number of sub-steps.
+TEST(Cli, MetricsRecordHowEachControllerRan) {
+  const fs::path dir = fresh_dir("sampling_record");
+  const Result r = rovsmc("run " + kShort +
+                          " -q --set controllers.ntsmc.rate_hz=50"
+                          " --set controllers.smc.rate_hz=100 --set controllers.smc.substeps=7"
+                          " --out " +
+                          dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string metrics = read(dir / "metrics.json");
+  const auto block = [&](const std::string& name) {
+    const std::size_t at = metrics.find("\"" + name + "\": {");
+    return at == std::string::npos ? std::string() : metrics.substr(at, 200);
+  };
+  EXPECT_NE(block("antsmc").find("\"sampling\": {\n        \"mode\": \"continuous\"\n      }"),
+            std::string::npos)
+      << metrics;
+  EXPECT_NE(block("ntsmc").find("\"mode\": \"sampled\",\n        \"rate_hz\": 50,\n"
+                                "        \"substeps\": 100\n"),
+            std::string::npos)
+      << metrics;
+  EXPECT_NE(block("smc").find("\"rate_hz\": 100,\n        \"substeps\": 7\n"), std::string::npos)
+      << metrics;
+}
+
+// With a sensor the CSV ends with the measured position; a constant bias shows as
+// x_meas - x = bias on every row (no noise, no quantization, no delay), and the ideal sensor
+// keeps the paper's 42 columns (RunWritesOneCsvPerControllerAndMetrics).
+TEST(Cli, SensorRunsLogTheMeasuredPosition) {
+  const fs::path dir = fresh_dir("measured");
+  const Result r = rovsmc("run " + kShort +
+                          " -q --controller antsmc --set sensor.bias=[0.05,0,0,-0.01]"
+                          " --out " +
+                          dir.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<std::string> rows = lines(read(dir / "antsmc.csv"));
+  ASSERT_EQ(rows.size(), 1u + 1001u);
+  EXPECT_EQ(rows[0], std::string(kHeader) + ",x_meas,y_meas,z_meas,psi_meas");
+  for (const std::size_t i : {std::size_t{1}, std::size_t{500}, rows.size() - 1}) {
+    std::vector<double> v;
+    std::stringstream s(rows[i]);
+    for (std::string cell; std::getline(s, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 46u) << rows[i];
+    EXPECT_NEAR(v[42] - v[1], 0.05, 1e-15) << rows[i];   // x_meas - x
+    EXPECT_EQ(v[43], v[2]) << rows[i];                   // y unbiased
+    EXPECT_NEAR(v[45] - v[4], -0.01, 1e-15) << rows[i];  // psi_meas - psi
+  }
+}
+
 }  // namespace

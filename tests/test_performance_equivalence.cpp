@@ -528,5 +528,51 @@ TEST(CsvFormatter, LogFileIsTheHeaderAndEveryRow) {
   std::filesystem::remove(path);
 }
 
+// With the measured position (a run with a sensor): the header and every row gain its four
+// columns, which repeat their left neighbours or the row above as often as any others.
+TEST(CsvFormatter, MeasuredColumnsFollowTheRow) {
+  const std::filesystem::path path =
+      std::filesystem::path(testing::TempDir()) / "rovsmc_csv_measured.csv";
+  const std::vector<double> numbers = awkward_numbers();
+  std::mt19937 rng(10);
+  std::uniform_int_distribution<std::size_t> pick(0, numbers.size() - 1);
+  std::uniform_int_distribution<int> coin(0, 3);
+  std::string expected = std::string(kCsvHeader) + "," + std::string(kCsvMeasuredColumns) + "\n";
+  {
+    CsvLog log(path.string(), true);
+    ClosedLoopState x;
+    ClosedLoopOutputs o;
+    Vec4 measured = Vec4::Zero();
+    for (int k = 0; k < 3000; ++k) {
+      for (int i = 0; i < kStateSize; ++i) {
+        if (coin(rng) >= 2) x.x[i] = numbers[pick(rng)];
+      }
+      for (int i = 0; i < kDof; ++i) {
+        const int c = coin(rng);
+        if (c == 1) measured[i] = x.eta()[i];
+        if (c >= 2) measured[i] = numbers[pick(rng)];
+      }
+      // Every other row without a reading: the true eta stands in.
+      const LogRow row{grid_time(k, 0.001), &x, &o, k % 2 == 0 ? &measured : nullptr};
+      log.write(row);
+      append_csv_row(expected, row, true);
+    }
+    log.commit();
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), expected);
+  std::string one;
+  ClosedLoopState x;
+  x.eta() = Vec4(1.5, -2.0, 0.25, 3.0);
+  ClosedLoopOutputs o;
+  append_csv_row(one, LogRow{0.0, &x, &o, nullptr}, true);
+  EXPECT_EQ(std::count(one.begin(), one.end(), ','), kCsvColumnsWithMeasurement - 1);
+  const std::string tail = ",1.5,-2,0.25,3\n";  // the true eta stands in for the reading
+  EXPECT_EQ(one.substr(one.size() - tail.size()), tail);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace rovsmc

@@ -10,6 +10,9 @@
 //   law:        see control_law.hpp, tau from eta_hat, nu_hat and eta_d
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <utility>
 
@@ -81,6 +84,14 @@ struct ControllerSampling {
   int substeps = 0;
 
   bool sampled() const { return rate_hz > 0.0; }
+  /// Plant steps of `step` per control period: round(1 / (rate_hz step)), at least 1.
+  std::int64_t period_steps(double step) const {
+    return std::max<std::int64_t>(1, std::llround(1.0 / (rate_hz * step)));
+  }
+  /// The kernel's sub-steps per period: `substeps`, or period_steps(step) when it is 0.
+  int resolved_substeps(double step) const {
+    return substeps > 0 ? substeps : static_cast<int>(period_steps(step));
+  }
 };
 
 /// Everything that defines one closed-loop simulation except its time grid. The defaults are

@@ -23,21 +23,30 @@ inline constexpr std::string_view kCsvHeader =
 inline constexpr int kCsvColumns = 42;
 static_assert(std::count(kCsvHeader.begin(), kCsvHeader.end(), ',') + 1 == kCsvColumns);
 
-/// Appends one CSV row (with newline) for `row` to `out`.
-void append_csv_row(std::string& out, const LogRow& row);
+/// The columns appended after kCsvHeader's when the run has a sensor (a non-ideal
+/// `sensor:`): the measured position y the observer and the controller see, earth-fixed
+/// [m, rad], at the row's instant (docs/sensors.md). Without a sensor they would repeat
+/// x, y, z, psi, and the file keeps the paper's 42 columns.
+inline constexpr std::string_view kCsvMeasuredColumns = "x_meas,y_meas,z_meas,psi_meas";
+inline constexpr int kCsvColumnsWithMeasurement = kCsvColumns + 4;
+
+/// Appends one CSV row (with newline) for `row` to `out`: kCsvColumns numbers, and the
+/// measured position after them when `measured` (row.measured, or the true eta if null).
+void append_csv_row(std::string& out, const LogRow& row, bool measured = false);
 
 /// `path` with `.csv` replaced by (or, without it, followed by) `.partial.csv`.
 std::string partial_csv_path(const std::string& path);
 
 /// A LogSink that streams rows to a file through AtomicFile, so memory stays flat however long
-/// the run. write() only copies the row's 42 numbers; a writer thread formats them and writes
-/// the file in blocks of about 1 MiB, so the text formatting runs beside the simulation (on a
-/// second core, when there is one) rather than inside its loop. The file is the same, byte for
+/// the run. write() only copies the row's 42 (or 46) numbers; a writer thread formats them and
+/// writes the file in blocks of about 1 MiB, so the text formatting runs beside the simulation (on
+/// a second core, when there is one) rather than inside its loop. The file is the same, byte for
 /// byte, as the header followed by append_csv_row() of every row.
 class CsvLog final : public LogSink {
  public:
-  /// Creates the temporary file (throws OutputError) and starts the writer thread.
-  explicit CsvLog(std::string path);
+  /// Creates the temporary file (throws OutputError) and starts the writer thread. With
+  /// `measured`, every row ends with the measured position (kCsvMeasuredColumns).
+  explicit CsvLog(std::string path, bool measured = false);
   /// Without commit: stops the writer and removes the temporary (the target is untouched).
   ~CsvLog() override;
   CsvLog(const CsvLog&) = delete;

@@ -29,6 +29,9 @@ struct LogRow {
   double t = 0.0;
   const ClosedLoopState* state = nullptr;
   const ClosedLoopOutputs* outputs = nullptr;
+  /// The measured position the controller saw at t (the sensor's output); null with the
+  /// ideal sensor, where it is the state's eta.
+  const Vec4* measured = nullptr;
 };
 
 /// Receives log rows. Called outside the right-hand side, once per `log_interval`.
