@@ -151,15 +151,12 @@ const ControllerKernelResult& OutputFeedbackController::update(
   if (updates_ > 0) {
     // 1. [t_(k-1), t_k]: y_k, f_(k-1) and s_(k-1) held; N RK4 sub-steps of h = T / N.
     const ControllerInputs held = law_.inputs(y, held_.command, held_.sliding_variable);
-    using Vector = ControllerState::Vector;
-    const auto rhs = [&](double, const Vector& x, Vector& rate) {
-      ControllerState r;
-      law_.derivative(ControllerState{x}, held, r);
-      rate = r.x;
+    const auto rhs = [&](double, const ControllerState& x, ControllerState& rate) {
+      law_.derivative(x, held, rate);
     };
-    Vector k1, k2, k3, k4, scratch;
+    ControllerState k1, k2, k3, k4, scratch;
     for (int i = 0; i < parameters_.substeps; ++i) {
-      rk4_step(rhs, 0.0, substep_, state_.x, k1, k2, k3, k4, scratch);
+      rk4_step(rhs, 0.0, substep_, state_, k1, k2, k3, k4, scratch);
     }
   }
   // 2. Output at t_k from the updated estimate, the measured heading and r_k.

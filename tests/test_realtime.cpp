@@ -20,6 +20,13 @@
 #include "rovsmc/sensor.hpp"
 #include "rovsmc/simulation.hpp"
 
+// The replacement operator delete below frees what the replacement operator new mallocs; GCC
+// sees the free() inlined into gtest's `delete test` and reports a mismatch it cannot see is
+// paired (-Wmismatched-new-delete, at -O2 under the sanitizers).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 namespace {
 std::atomic<long> g_allocations{0};
 thread_local bool g_counting = false;  // on this thread only

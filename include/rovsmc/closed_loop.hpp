@@ -22,6 +22,7 @@
 #include "rovsmc/presets.hpp"
 #include "rovsmc/sensor.hpp"
 #include "rovsmc/signals.hpp"
+#include "rovsmc/state_arithmetic.hpp"
 #include "rovsmc/thrusters.hpp"
 #include "rovsmc/vehicle.hpp"
 
@@ -29,9 +30,6 @@ namespace rovsmc {
 
 /// Number of states of the closed loop: 4 + 4 + 5 + 4 + 4 + 4 + 4 + 4.
 inline constexpr int kStateSize = 33;
-
-template <class Expression>
-struct StateExpression;
 
 /// The closed loop's state as one vector, with named views. Plain value: copy, store, replay.
 struct ClosedLoopState {
@@ -42,7 +40,7 @@ struct ClosedLoopState {
 
   Vector x = Vector::Zero();
 
-  /// Evaluates a lazy combination of states (see operator+ below) in one pass.
+  /// Evaluates a lazy combination of states (state_arithmetic.hpp) in one pass.
   template <class Expression>
   ClosedLoopState& operator=(const StateExpression<Expression>& e) {
     x = e.vector;
@@ -69,6 +67,9 @@ struct ClosedLoopState {
   auto controller() { return x.segment<kControllerStateSize>(kEtaHat); }
   auto controller() const { return x.segment<kControllerStateSize>(kEtaHat); }
 };
+
+template <>
+inline constexpr bool is_state<ClosedLoopState> = true;
 
 /// Human-readable name of state component i ("eta.x", "nu_hat.r", "thrust.u3", ...).
 const char* state_name(int i);
@@ -205,57 +206,5 @@ class ClosedLoop {
   void plant_derivative(const TimeSignals& signals, const ClosedLoopState& x, double cos_psi,
                         double sin_psi, const Vec5& command, ClosedLoopState& dx) const;
 };
-
-}  // namespace rovsmc
-
-namespace rovsmc {
-
-// Vector-space operations on the state, as the integrators need them (no allocation). They are
-// lazy: a sum or a scaled state is an Eigen expression over the 33-vectors, evaluated in one pass
-// when it is assigned, so RK4's `x + h/2 k1` and `x + h/6 (k1 + 2 k2 + 2 k3 + k4)` build no
-// temporary states.
-
-/// A linear combination of states not yet evaluated; converts to a ClosedLoopState.
-template <class Expression>
-struct StateExpression {
-  Expression vector;
-  operator ClosedLoopState() const { return {vector}; }  // implicit: it stands for a state
-};
-
-namespace detail {
-template <class E>
-StateExpression<E> state_expression(E&& e) {
-  return {std::forward<E>(e)};
-}
-inline const ClosedLoopState::Vector& vector_of(const ClosedLoopState& s) {
-  return s.x;
-}
-template <class E>
-const E& vector_of(const StateExpression<E>& s) {
-  return s.vector;
-}
-template <class T>
-inline constexpr bool is_state_operand = false;
-template <>
-inline constexpr bool is_state_operand<ClosedLoopState> = true;
-template <class E>
-inline constexpr bool is_state_operand<StateExpression<E>> = true;
-}  // namespace detail
-
-template <class A, class B>
-requires detail::is_state_operand<A> && detail::is_state_operand<B>
-auto operator+(const A& a, const B& b) {
-  return detail::state_expression(detail::vector_of(a) + detail::vector_of(b));
-}
-template <class A>
-requires detail::is_state_operand<A>
-auto operator*(double h, const A& a) {
-  return detail::state_expression(h * detail::vector_of(a));
-}
-template <class A>
-requires detail::is_state_operand<A> ClosedLoopState& operator+=(ClosedLoopState& a, const A& b) {
-  a.x += detail::vector_of(b);
-  return a;
-}
 
 }  // namespace rovsmc

@@ -19,6 +19,7 @@
 #include "rovsmc/observer.hpp"
 #include "rovsmc/presets.hpp"
 #include "rovsmc/signals.hpp"
+#include "rovsmc/state_arithmetic.hpp"
 #include "rovsmc/thrusters.hpp"
 #include "rovsmc/vehicle.hpp"
 
@@ -35,6 +36,13 @@ struct ControllerState {
 
   Vector x = Vector::Zero();
 
+  /// Evaluates a lazy combination of states (state_arithmetic.hpp) in one pass.
+  template <class Expression>
+  ControllerState& operator=(const StateExpression<Expression>& e) {
+    x = e.vector;
+    return *this;
+  }
+
   auto eta_hat() { return x.segment<4>(kEtaHat); }  ///< estimated position, earth [m, rad]
   auto eta_hat() const { return x.segment<4>(kEtaHat); }
   auto nu_hat() { return x.segment<4>(kNuHat); }  ///< estimated velocity, body [m/s, rad/s]
@@ -46,6 +54,9 @@ struct ControllerState {
   auto switching_gain() { return x.segment<4>(kGain); }  ///< K in use [m/s^2, rad/s^2]
   auto switching_gain() const { return x.segment<4>(kGain); }
 };
+
+template <>
+inline constexpr bool is_state<ControllerState> = true;
 
 /// A position measurement with the cosine and sine of its heading, computed once.
 struct PositionMeasurement {
