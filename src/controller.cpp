@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "number_text.hpp"
 #include "rovsmc/rk4.hpp"
 
 namespace rovsmc {
@@ -11,9 +12,7 @@ namespace rovsmc {
 namespace {
 
 std::string number_text(double v) {
-  char buffer[64];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
+  return detail::shortest_text(v);
 }
 
 [[noreturn]] void reject(const std::string& field, const std::string& value,

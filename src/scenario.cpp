@@ -24,6 +24,7 @@
 #include <system_error>
 #include <utility>
 
+#include "number_text.hpp"
 #include "rovsmc/sensor.hpp"
 
 namespace rovsmc {
@@ -520,17 +521,11 @@ NumberStatus parse_number(std::string_view text, double& out) {
   return std::isfinite(out) ? NumberStatus::kOk : NumberStatus::kOutOfRange;
 }
 
-// Shortest text that parses back to exactly `value`: fixed notation while it stays short
-// ("0.0002", "1000000"), else scientific with a ".0" before a bare exponent ("1.0e-300") so
-// that YAML 1.1 readers (PyYAML) also see a float. For files and messages alike.
+// Shortest text that parses back to exactly `value` (detail::shortest_text), with a ".0"
+// before a bare exponent ("1.0e-300") so that YAML 1.1 readers (PyYAML) also see a float. For
+// files and messages alike.
 std::string number_text(double value) {
-  std::array<char, 64> buffer;
-  char* const first = buffer.data();
-  char* const last = first + buffer.size();
-  auto result = std::to_chars(first, last, value, std::chars_format::fixed);
-  if (result.ec == std::errc() && result.ptr - first <= 24) return std::string(first, result.ptr);
-  result = std::to_chars(first, last, value);
-  std::string s(first, result.ptr);
+  std::string s = detail::shortest_text(value);
   const std::size_t e = s.find('e');
   if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
   return s;
@@ -538,9 +533,7 @@ std::string number_text(double value) {
 
 // A value for a message: a suggested time such as 50.0002 without rounding noise.
 std::string rounded(double value) {
-  std::array<char, 32> buffer;
-  std::snprintf(buffer.data(), buffer.size(), "%.12g", value);
-  return buffer.data();
+  return detail::rounded_text(value);
 }
 
 // A size for a message: "2.4 GB" (decimal units, as disks are sold).

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "number_text.hpp"
 #include "rovsmc/random.hpp"
 
 namespace rovsmc {
@@ -17,24 +18,8 @@ constexpr double kRelativeTolerance = 1e-9;
 // Sample periods and latencies longer than this many steps are refused (int64 step counts).
 constexpr double kMaxSteps = 1e15;
 
-// Shortest text that reads back to `value`, as the scenario writes numbers: fixed notation
-// while it stays short ("0.0002"), else scientific ("1e-300").
-std::string shortest(double value) {
-  std::array<char, 64> buffer;
-  char* const first = buffer.data();
-  char* const last = first + buffer.size();
-  auto result = std::to_chars(first, last, value, std::chars_format::fixed);
-  if (result.ec == std::errc() && result.ptr - first <= 24) return std::string(first, result.ptr);
-  result = std::to_chars(first, last, value);
-  return std::string(first, result.ptr);
-}
-
-// A suggested value without rounding noise (0.0002 * 3 prints as 0.0006).
-std::string rounded(double value) {
-  std::array<char, 32> buffer;
-  std::snprintf(buffer.data(), buffer.size(), "%.12g", value);
-  return buffer.data();
-}
+using detail::rounded_text;
+using detail::shortest_text;
 
 bool near_integer(double n) {
   return std::abs(n - std::round(n)) <= kRelativeTolerance * n;
@@ -44,10 +29,12 @@ std::optional<SensorProblem> vec4_problem(const Vec4& v, const char* name, bool 
   for (int i = 0; i < kDof; ++i) {
     const std::string field = std::string(name) + "[" + std::to_string(i) + "]";
     if (!std::isfinite(v[i])) {
-      return SensorProblem{field, shortest(v[i]) + " is not a finite number", "a finite number"};
+      return SensorProblem{field, shortest_text(v[i]) + " is not a finite number",
+                           "a finite number"};
     }
     if (non_negative && v[i] < 0.0) {
-      return SensorProblem{field, shortest(v[i]) + " is out of range", std::string(name) + " >= 0"};
+      return SensorProblem{field, shortest_text(v[i]) + " is out of range",
+                           std::string(name) + " >= 0"};
     }
   }
   return std::nullopt;
@@ -59,54 +46,56 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
                                             std::string_view step_name) {
   const std::string h_name(step_name);
   if (!(std::isfinite(step) && step > 0.0)) {
-    return SensorProblem{h_name, shortest(step) + " is out of range", h_name + " > 0"};
+    return SensorProblem{h_name, shortest_text(step) + " is out of range", h_name + " > 0"};
   }
   if (auto problem = vec4_problem(p.noise_std, "noise_std", true)) return problem;
   if (auto problem = vec4_problem(p.bias, "bias", false)) return problem;
   if (auto problem = vec4_problem(p.quantization, "quantization", true)) return problem;
 
-  const std::string h_text = h_name + " = " + shortest(step);
+  const std::string h_text = h_name + " = " + shortest_text(step);
   std::int64_t period = 1;
   if (!(std::isfinite(p.rate_hz) && p.rate_hz >= 0.0)) {
-    return SensorProblem{"rate_hz", shortest(p.rate_hz) + " is out of range",
+    return SensorProblem{"rate_hz", shortest_text(p.rate_hz) + " is out of range",
                          "rate_hz >= 0 (0: a sample every plant step)"};
   }
   if (p.rate_hz > 0.0) {
     const double n = 1.0 / p.rate_hz / step;  // plant steps per sample period
     if (n < 1.0 - kRelativeTolerance) {
       return SensorProblem{"rate_hz",
-                           shortest(p.rate_hz) + " is faster than one sample per " + h_text + " (" +
-                               rounded(1.0 / step) + " Hz)",
+                           shortest_text(p.rate_hz) + " is faster than one sample per " + h_text +
+                               " (" + rounded_text(1.0 / step) + " Hz)",
                            "0 < rate_hz <= 1 / " + h_name + ", or 0 (a sample every plant step)"};
     }
     if (n > kMaxSteps) {
-      return SensorProblem{
-          "rate_hz",
-          shortest(p.rate_hz) + " is too slow: its period is " + rounded(n) + " steps of " + h_text,
-          "a period of at most 1e15 steps"};
+      return SensorProblem{"rate_hz",
+                           shortest_text(p.rate_hz) + " is too slow: its period is " +
+                               rounded_text(n) + " steps of " + h_text,
+                           "a period of at most 1e15 steps"};
     }
     if (!near_integer(n)) {
       const double faster = 1.0 / (std::ceil(n) * step);
       const double slower = 1.0 / (std::floor(n) * step);
       return SensorProblem{"rate_hz",
-                           shortest(p.rate_hz) + " Hz has a period 1 / rate_hz of " + rounded(n) +
-                               " steps of " + h_text + ", not a whole number",
+                           shortest_text(p.rate_hz) + " Hz has a period 1 / rate_hz of " +
+                               rounded_text(n) + " steps of " + h_text + ", not a whole number",
                            "0 (a sample every plant step) or 1 / (n " + h_name +
                                ") for an integer n >= 1 (relative tolerance 1e-9), e.g. " +
-                               rounded(faster) + " or " + rounded(slower)};
+                               rounded_text(faster) + " or " + rounded_text(slower)};
     }
     period = static_cast<std::int64_t>(std::llround(n));
   }
 
   if (!(std::isfinite(p.latency) && p.latency >= 0.0)) {
-    return SensorProblem{"latency", shortest(p.latency) + " is out of range", "latency >= 0 [s]"};
+    return SensorProblem{"latency", shortest_text(p.latency) + " is out of range",
+                         "latency >= 0 [s]"};
   }
   std::int64_t latency = 0;
   if (p.latency > 0.0) {
     const double n = p.latency / step;
     if (n > kMaxSteps) {
       return SensorProblem{
-          "latency", shortest(p.latency) + " is too long: " + rounded(n) + " steps of " + h_text,
+          "latency",
+          shortest_text(p.latency) + " is too long: " + rounded_text(n) + " steps of " + h_text,
           "at most 1e15 steps"};
     }
     if (!near_integer(n)) {
@@ -114,10 +103,10 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
       const double above = std::ceil(n) * step;
       return SensorProblem{
           "latency",
-          shortest(p.latency) + " is not an integer multiple of " + h_text + " (" + rounded(n) +
-              " steps)",
+          shortest_text(p.latency) + " is not an integer multiple of " + h_text + " (" +
+              rounded_text(n) + " steps)",
           "an integer multiple of " + h_name + " (relative tolerance 1e-9), e.g. " +
-              (below > 0.0 ? rounded(below) + " or " : std::string()) + rounded(above)};
+              (below > 0.0 ? rounded_text(below) + " or " : std::string()) + rounded_text(above)};
     }
     latency = static_cast<std::int64_t>(std::llround(n));
   }
@@ -127,11 +116,11 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
   if (in_flight > kMaxSamplesInFlight) {
     const double longest = static_cast<double>((kMaxSamplesInFlight - 1) * period) * step;
     return SensorProblem{"latency",
-                         shortest(p.latency) + " s keeps " + std::to_string(in_flight) +
+                         shortest_text(p.latency) + " s keeps " + std::to_string(in_flight) +
                              " samples in flight (sample period " + std::to_string(period) +
                              " steps, " + h_text + ")",
                          "latency <= " + std::to_string(kMaxSamplesInFlight - 1) +
-                             " sample periods = " + rounded(longest) +
+                             " sample periods = " + rounded_text(longest) +
                              " s (a lower rate_hz allows a longer latency)"};
   }
   return std::nullopt;

@@ -1,5 +1,5 @@
 // Helpers shared by the tests that drive the rovsmc executable: run a command, read a file,
-// make a fresh temporary directory.
+// make a fresh temporary directory, write a file.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -50,6 +50,14 @@ inline std::filesystem::path fresh_dir(const std::string& prefix, const std::str
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// Writes `text` to dir/name (bytes as given) and returns the path.
+inline std::filesystem::path write_file(const std::filesystem::path& dir, const std::string& name,
+                                        const std::string& text) {
+  const std::filesystem::path path = dir / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
 }
 
 }  // namespace rovsmc::test

@@ -17,15 +17,10 @@ namespace fs = std::filesystem;
 using rovsmc::test::read;
 using rovsmc::test::Result;
 using rovsmc::test::rovsmc;
+using rovsmc::test::write_file;
 
 fs::path fresh_dir(const std::string& name) {
   return rovsmc::test::fresh_dir("rovsmc_cli_", name);
-}
-
-fs::path write_file(const fs::path& dir, const std::string& name, const std::string& text) {
-  const fs::path path = dir / name;
-  std::ofstream(path) << text;
-  return path;
 }
 
 std::vector<std::string> lines(const std::string& text) {

@@ -69,8 +69,12 @@ typedef long long v4l __attribute__((vector_size(32)));
 // multiplication before it with an addition after it (a function boundary in the project).
 #define BARRIER(v) asm("" : "+x"(v))
 
-INLINE v4d splat(double a) { return v4d{a, a, a, a}; }
-INLINE v4d vabs(v4d x) { return std::bit_cast<v4d>(std::bit_cast<v4l>(x) & 0x7FFF'FFFF'FFFF'FFFFll); }
+INLINE v4d splat(double a) {
+  return v4d{a, a, a, a};
+}
+INLINE v4d vabs(v4d x) {
+  return std::bit_cast<v4d>(std::bit_cast<v4l>(x) & 0x7FFF'FFFF'FFFF'FFFFll);
+}
 INLINE v4d vcopysign(v4d mag, v4d sgnsrc) {
   const v4l m = std::bit_cast<v4l>(mag) & 0x7FFF'FFFF'FFFF'FFFFll;
   const v4l s = std::bit_cast<v4l>(sgnsrc) & (long long)0x8000'0000'0000'0000ull;
@@ -84,8 +88,12 @@ INLINE v4d vsgn(v4d x) {
   return std::bit_cast<v4d>(gt & std::bit_cast<v4l>(one)) -
          std::bit_cast<v4d>(lt & std::bit_cast<v4l>(one));
 }
-INLINE v4d vmax(v4d a, v4d b) { return _mm256_max_pd(a, b); }
-INLINE v4d vmin(v4d a, v4d b) { return _mm256_min_pd(a, b); }
+INLINE v4d vmax(v4d a, v4d b) {
+  return _mm256_max_pd(a, b);
+}
+INLINE v4d vmin(v4d a, v4d b) {
+  return _mm256_min_pd(a, b);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Seventh root: the project's algorithm (types.hpp), scalar and 4-wide.
@@ -104,8 +112,7 @@ INLINE double seventh_root_of_normal(double x) {
   const double p23 = -0.7393008633693546 + 0.6649075812394486 * m;
   const double p45 = -0.4227563282858268 + 0.18306868071028656 * m;
   const double p67 = -0.05136579443202818 + 0.00842259891666954 * m;
-  const double m_root =
-      (p01 + p23 * m2) + (p45 + p67 * m2) * m4 + -0.00061305318523133 * (m4 * m4);
+  const double m_root = (p01 + p23 * m2) + (p45 + p67 * m2) * m4 + -0.00061305318523133 * (m4 * m4);
   static constexpr double kTwoToSevenths[7] = {1.0,
                                                1.1040895136738123,
                                                1.2190136542044754,
@@ -149,7 +156,8 @@ INLINE v4d seventh_root_of_normal4(v4d x) {
   const v4d p45 = -0.4227563282858268 + 0.18306868071028656 * m;
   const v4d p67 = -0.05136579443202818 + 0.00842259891666954 * m;
   const v4d m_root = (p01 + p23 * m2) + (p45 + p67 * m2) * m4 + -0.00061305318523133 * (m4 * m4);
-  const __m256d lo = _mm256_setr_pd(1.0, 1.1040895136738123, 1.2190136542044754, 1.3459001926323562);
+  const __m256d lo =
+      _mm256_setr_pd(1.0, 1.1040895136738123, 1.2190136542044754, 1.3459001926323562);
   const __m256d hi = _mm256_setr_pd(1.4859942891369484, 1.640670712015276, 1.8114473285278134, 0.0);
   const v4d table = _mm256_permutex2var_pd(lo, (__m256i)j, hi);  // 2^(j/7), AVX-512VL
   const v4d r = m_root * table;
@@ -165,8 +173,10 @@ INLINE v4d seventh_root4(v4d a) {
   return a + 1.0;
 #endif
 #if REF_ROOT
-  const v4l ok = (a >= std::numeric_limits<double>::min()) & (a <= std::numeric_limits<double>::max());
-  if (__builtin_expect(_mm256_movemask_pd((__m256d)ok) == 0xF, 1)) return seventh_root_of_normal4(a);
+  const v4l ok =
+      (a >= std::numeric_limits<double>::min()) & (a <= std::numeric_limits<double>::max());
+  if (__builtin_expect(_mm256_movemask_pd((__m256d)ok) == 0xF, 1))
+    return seventh_root_of_normal4(a);
 #endif
   return v4d{seventh_root(a[0]), seventh_root(a[1]), seventh_root(a[2]), seventh_root(a[3])};
 }
@@ -204,20 +214,20 @@ Vehicle make_vehicle(double f) {
 }
 
 struct Controller {
-  bool adaptive;   // ANTSMC: adaptive gamma2 and K, k1 = k2 = 1; else fixed 3, k1 = k2 = 0
-  bool terminal;   // alpha = 9/7 (ANTSMC, NTSMC) or 1 (SMC)
+  bool adaptive;  // ANTSMC: adaptive gamma2 and K, k1 = k2 = 1; else fixed 3, k1 = k2 = 0
+  bool terminal;  // alpha = 9/7 (ANTSMC, NTSMC) or 1 (SMC)
 };
 
 struct Params {
   Vehicle plant, nominal;
-  double Bc, Bs, L;          // B entries
-  double Bp[5][4];           // B+ (row i, column j)
-  v4d Bcol[4];               // columns 0-3 of B
-  v4d Bpcol[4];              // columns of rows 0-3 of B+
-  double inv_thr;            // 1 / T_thr
-  double gamma1, inv_tf;     // observer
+  double Bc, Bs, L;       // B entries
+  double Bp[5][4];        // B+ (row i, column j)
+  v4d Bcol[4];            // columns 0-3 of B
+  v4d Bpcol[4];           // columns of rows 0-3 of B+
+  double inv_thr;         // 1 / T_thr
+  double gamma1, inv_tf;  // observer
   double gain_rate, gain_leak, fixed_gain;
-  double bai;                // 1 / (beta alpha)
+  double bai;  // 1 / (beta alpha)
   double w_ref, w_dist, a_ref, a_dist;
   double ref_rate_k, ref_acc_k;  // a w and -a w w
   Controller ctl;
@@ -282,8 +292,10 @@ struct alignas(32) State {
 // reduction by pi/2 (three-part constant, fma), the Taylor polynomials of sincos_psi's
 // REF_TRIG = 3 on |r| <= pi/4, quadrant fix-up. For the time signals (REF_TSIG = 1).
 INLINE void sincos4(v4d x, v4d& sn, v4d& cs) {
-  const v4d q = _mm256_round_pd(x * (2.0 / std::numbers::pi), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  constexpr double P1 = 1.5707963267948966, P2 = 6.123233995736766e-17, P3 = -1.4973849048591698e-33;
+  const v4d q =
+      _mm256_round_pd(x * (2.0 / std::numbers::pi), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  constexpr double P1 = 1.5707963267948966, P2 = 6.123233995736766e-17,
+                   P3 = -1.4973849048591698e-33;
   v4d r = _mm256_fnmadd_pd(q, splat(P1), x);
   r = _mm256_fnmadd_pd(q, splat(P2), r);
   r = _mm256_fnmadd_pd(q, splat(P3), r);
@@ -295,13 +307,13 @@ INLINE void sincos4(v4d x, v4d& sn, v4d& cs) {
   };
   const v4d sr = r * poly(1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800,
                           1.0 / 6227020800, -1.0 / 1307674368000, 1.0 / 355687428096000, 0.0);
-  const v4d cr = poly(1.0, -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800,
-                      1.0 / 479001600, -1.0 / 87178291200, 1.0 / 20922789888000,
-                      -1.0 / 6402373705728000);
+  const v4d cr =
+      poly(1.0, -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600,
+           -1.0 / 87178291200, 1.0 / 20922789888000, -1.0 / 6402373705728000);
   const v4l qi = (v4l)_mm256_cvtpd_epi64(q);  // AVX-512DQ
   const v4l swap = (qi & 1) != 0;
-  const v4l neg_s = (qi & 2) != 0;            // sin negated in quadrants 2, 3
-  const v4l neg_c = ((qi + 1) & 2) != 0;      // cos negated in quadrants 1, 2
+  const v4l neg_s = (qi & 2) != 0;        // sin negated in quadrants 2, 3
+  const v4l neg_c = ((qi + 1) & 2) != 0;  // cos negated in quadrants 1, 2
   const v4d s0 = swap ? cr : sr;
   const v4d c0 = swap ? sr : cr;
   const v4l sign = v4l{} + (long long)0x8000000000000000ull;
@@ -316,7 +328,10 @@ struct Signals {
 INLINE void time_signals(const Params& p, double t, Signals& s) {
 #if REF_SIGNALS == 0  // knock-out for the timing breakdown only (wrong results)
   t = 1.0 + t * 1e-300;
-  s.value = splat(0.1 * t); s.rate = splat(0.03 * t); s.acc = splat(-0.01 * t); s.dist = splat(0.05 * t);
+  s.value = splat(0.1 * t);
+  s.rate = splat(0.03 * t);
+  s.acc = splat(-0.01 * t);
+  s.dist = splat(0.05 * t);
   return;
 #endif
   const double ang = p.w_ref * t + 0.0;
@@ -328,7 +343,10 @@ INLINE void time_signals(const Params& p, double t, Signals& s) {
   double d = 0.0 + p.a_dist * std::sin(p.w_dist * t + 0.0);
   // The project computes these in a separate function: each is rounded on its own, never fused
   // into the right-hand side's arithmetic (the empty asm blocks such contractions).
-  BARRIER(val); BARRIER(rate); BARRIER(acc); BARRIER(d);
+  BARRIER(val);
+  BARRIER(rate);
+  BARRIER(acc);
+  BARRIER(d);
   s.value = splat(val);
   s.rate = splat(rate);
   s.acc = splat(acc);
@@ -361,7 +379,9 @@ INLINE v4d bias(const Vehicle& m, v4d nu) {
   const v4d d = -(m.lin + m.quad * vabs(nu));
   return (cor + d * nu) + m.g;
 }
-INLINE v4d acceleration(const Vehicle& m, v4d nu, v4d tau) { return m.Minv * (tau - bias(m, nu)); }
+INLINE v4d acceleration(const Vehicle& m, v4d nu, v4d tau) {
+  return m.Minv * (tau - bias(m, nu));
+}
 
 // B f for f = (f03, f4): Eigen's lazy product packet, fma(col k, f_k, ...) from k = 0. B's
 // column 4 is (0, 0, 1, 0) and columns 0-3 are 0 in row 2, so the last fma leaves rows 0, 1, 3
@@ -400,7 +420,8 @@ INLINE void sincos_psi(double psi, double& c, double& s) {
     // lane 0: sin(x)/x, lane 1: cos(x); coefficients of u^k
     const v4d a0 = v4d{1.0, 1.0}, a1 = v4d{-1.0 / 6, -1.0 / 2}, a2 = v4d{1.0 / 120, 1.0 / 24},
               a3 = v4d{-1.0 / 5040, -1.0 / 720}, a4 = v4d{1.0 / 362880, 1.0 / 40320},
-              a5 = v4d{-1.0 / 39916800, -1.0 / 3628800}, a6 = v4d{1.0 / 6227020800, 1.0 / 479001600},
+              a5 = v4d{-1.0 / 39916800, -1.0 / 3628800},
+              a6 = v4d{1.0 / 6227020800, 1.0 / 479001600},
               a7 = v4d{-1.0 / 1307674368000, -1.0 / 87178291200},
               a8 = v4d{1.0 / 355687428096000, 1.0 / 20922789888000},
               a9 = v4d{0.0, -1.0 / 6402373705728000};
@@ -483,8 +504,8 @@ INLINE void rhs_cs(const Params& p, const Signals& sig, const State& x, double c
     pw = std::bit_cast<v4d>(std::bit_cast<v4l>(pw) & ~(sv == 0.0));
     reach = ((1.0 * sv + 1.0 * pw) + e2b) * p.bai + x.v[K] * sw;
   } else {
-    const v4d signed_zero = std::bit_cast<v4d>(std::bit_cast<v4l>(sv < 0.0) &
-                                              (long long)0x8000'0000'0000'0000ull);
+    const v4d signed_zero =
+        std::bit_cast<v4d>(std::bit_cast<v4l>(sv < 0.0) & (long long)0x8000'0000'0000'0000ull);
     reach = ((0.0 * sv + 0.0 * signed_zero) + e2b) * p.bai + p.fixed_gain * sw;
   }
   const double rh = nh[3];
@@ -637,18 +658,18 @@ __attribute__((noinline)) State run2(const Params& p, long n) {
     }
     if (false)
 #endif
-    for (int j = 0; j < m; ++j) {
-      const double t = static_cast<double>(k0 + j) / 5000.0;
-      if (t == t_end) {
-        tp[j].start = last_end;
-      } else {
-        time_signals(p, t, tp[j].start);
+      for (int j = 0; j < m; ++j) {
+        const double t = static_cast<double>(k0 + j) / 5000.0;
+        if (t == t_end) {
+          tp[j].start = last_end;
+        } else {
+          time_signals(p, t, tp[j].start);
+        }
+        time_signals(p, t + half, tp[j].mid);
+        t_end = t + h;
+        time_signals(p, t_end, tp[j].end);
+        last_end = tp[j].end;
       }
-      time_signals(p, t + half, tp[j].mid);
-      t_end = t + h;
-      time_signals(p, t_end, tp[j].end);
-      last_end = tp[j].end;
-    }
     for (int j = 0; j < m; ++j) {
       const TimePoint& T = tp[j];
       const double psi = x.v[ETA][3];
@@ -707,18 +728,26 @@ Controller controller_named(std::string_view name) {
   std::fprintf(stderr, "unknown controller %.*s\n", (int)name.size(), name.data());
   std::exit(2);
 }
-int mode_of(std::string_view name) { return name == "antsmc" ? 0 : name == "ntsmc" ? 1 : 2; }
+int mode_of(std::string_view name) {
+  return name == "antsmc" ? 0 : name == "ntsmc" ? 1 : 2;
+}
 
 State run_mode(const Params& p, int mode, long n) {
   switch (mode) {
 #if REF_SCHED
-    case 0: return run2<0>(p, n);
-    case 1: return run2<1>(p, n);
-    default: return run2<2>(p, n);
+    case 0:
+      return run2<0>(p, n);
+    case 1:
+      return run2<1>(p, n);
+    default:
+      return run2<2>(p, n);
 #else
-    case 0: return run<0>(p, n);
-    case 1: return run<1>(p, n);
-    default: return run<2>(p, n);
+    case 0:
+      return run<0>(p, n);
+    case 1:
+      return run<1>(p, n);
+    default:
+      return run<2>(p, n);
 #endif
   }
 }
