@@ -104,7 +104,9 @@ class Paper(unittest.TestCase):
         checked = 0
         for run, m in metrics.items():
             for key, value in m.items():
-                if isinstance(value, dict) and key != "fault":
+                # Every object is a per-axis metric but the fault record and the sampling
+                # mode (how the controller ran, not a number of the run).
+                if isinstance(value, dict) and key not in ("fault", "sampling"):
                     self.assertIn((key, run), rows, f"{key} of {run} missing from report.md")
                     self.assertEqual(rows[(key, run)], [fmt(v) for v in value.values()],
                                      f"{key} of {run}")
