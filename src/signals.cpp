@@ -41,33 +41,28 @@ SignalSample SineSignal::sample(double t) const {
   return sample(phase(t));
 }
 
-SinePhase SineSignal::phase(double t) const {
+template <class Angle>
+SinePhase SineSignal::evaluate(Angle angle) const {
   SinePhase out;
   for (int i = 0; i < kDof; ++i) {
     if (const int j = same_angle_[i]; j != i) {
       out.sine[i] = out.sine[j];
       out.cosine[i] = out.cosine[j];
     } else {
-      const double angle = omega_[i] * t + parameters_.phase[i];
-      out.sine[i] = std::sin(angle);
-      out.cosine[i] = std::cos(angle);
+      const double a = angle(i);
+      out.sine[i] = std::sin(a);
+      out.cosine[i] = std::cos(a);
     }
   }
   return out;
 }
 
+SinePhase SineSignal::phase(double t) const {
+  return evaluate([&](int i) { return omega_[i] * t + parameters_.phase[i]; });
+}
+
 SinePhase SineSignal::rotation(double delay) const {
-  SinePhase out;
-  for (int i = 0; i < kDof; ++i) {
-    if (const int j = same_angle_[i]; j != i) {
-      out.sine[i] = out.sine[j];
-      out.cosine[i] = out.cosine[j];
-    } else {
-      out.sine[i] = std::sin(omega_[i] * delay);
-      out.cosine[i] = std::cos(omega_[i] * delay);
-    }
-  }
-  return out;
+  return evaluate([&](int i) { return omega_[i] * delay; });
 }
 
 }  // namespace rovsmc

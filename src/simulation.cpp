@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "rovsmc/controller.hpp"
 #include "rovsmc/rk4.hpp"
@@ -26,7 +25,7 @@ double grid_time(std::int64_t k, double h) {
   return TimeGrid(h).time(k);
 }
 
-StageTimeSignals::StageTimeSignals(const ClosedLoop& loop, double step) : loop_(loop), step_(step) {
+StageTimeSignals::StageTimeSignals(const ClosedLoop& loop, double step) : loop_(loop), grid_(step) {
   for (int j = 0; j < static_cast<int>(rotations_.size()); ++j) {
     const double delay = static_cast<double>(j) * (0.5 * step);
     rotations_[j] = {loop.reference().rotation(delay), loop.disturbance().rotation(delay)};
@@ -43,7 +42,7 @@ void StageTimeSignals::at_step(std::int64_t k, TimeSignals& start, TimeSignals& 
   const std::int64_t offset = k % kAnchorEvery;
   if (k - offset != anchor_step_) {
     anchor_step_ = k - offset;
-    const double t = grid_time(anchor_step_, step_);
+    const double t = grid_.time(anchor_step_);
     anchor_ = {loop_.reference().phase(t), loop_.disturbance().phase(t)};
   }
   const auto j = static_cast<std::size_t>(2 * offset);
@@ -199,8 +198,7 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
   std::array<TimeSignals, 3> signals;
   int stage = 0;  // RK4 stage 0..3 of the current step
   const auto rhs = [&](double, const ClosedLoopState& state, ClosedLoopState& rate) {
-    static constexpr int kSignalsOfStage[4] = {0, 1, 1, 2};
-    controller.rhs(signals[kSignalsOfStage[stage]], state, rate,
+    controller.rhs(signals[StageTimeSignals::kSignalsOfStage[stage]], state, rate,
                    stage == 0 ? outputs : stage_outputs);
     ++stage;
   };

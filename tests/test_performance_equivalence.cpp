@@ -360,8 +360,7 @@ TEST(StageTimeSignals, RunIsThePlainRk4LoopOverTheStageSignals) {
     TimeSignals signals[3];
     int stage = 0;
     const auto staged = [&](double, const ClosedLoopState& s, ClosedLoopState& r) {
-      static constexpr int kSignalsOfStage[4] = {0, 1, 1, 2};
-      loop.derivative(signals[kSignalsOfStage[stage++]], s, r, out);
+      loop.derivative(signals[StageTimeSignals::kSignalsOfStage[stage++]], s, r, out);
     };
     const auto at_t = [&](double t, const ClosedLoopState& s, ClosedLoopState& r) {
       loop.derivative(t, s, r, out);

@@ -83,6 +83,9 @@ class SineSignal {
   Vec4 omega_;                   // 2 pi f [rad/s]
   Vec4 amplitude_omega_;         // a omega
   Vec4 minus_amplitude_omega2_;  // (-a omega) omega
+  // sin and cos of angle(i) for each DOF, one evaluation per distinct angle.
+  template <class Angle>
+  SinePhase evaluate(Angle angle) const;
   // DOF i takes its sine and cosine from DOF same_angle_[i] <= i, the first with the same
   // frequency and phase (bit for bit: then the angles are equal too). Section IV: all 0.
   Eigen::Matrix<int, kDof, 1> same_angle_;

@@ -106,6 +106,8 @@ double grid_time(std::int64_t k, double h);
 class StageTimeSignals {
  public:
   static constexpr int kAnchorEvery = 32;  ///< steps between evaluations by std::sin/std::cos
+  /// Which of at_step's three signals (start, middle, end) RK4 stage 0..3 takes.
+  static constexpr std::array<int, 4> kSignalsOfStage = {0, 1, 1, 2};
 
   StageTimeSignals(const ClosedLoop& loop, double step);
 
@@ -120,7 +122,7 @@ class StageTimeSignals {
   void stage(const Phases& rotation, TimeSignals& signals) const;
 
   const ClosedLoop& loop_;
-  double step_;
+  TimeGrid grid_;
   std::array<Phases, 2 * kAnchorEvery + 1> rotations_;  // omega j h/2, j = 0 .. 2 kAnchorEvery
   std::int64_t anchor_step_ = -1;
   Phases anchor_;
