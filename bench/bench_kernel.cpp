@@ -1,6 +1,6 @@
-// One update of the sampled-data controller kernel (controller.hpp) at 100 Hz: N RK4 sub-steps
-// of the observer and gain laws (4 N observer evaluations) plus one evaluation of the law and
-// the allocation. Measured numbers in docs/kernel.md.
+// One update of the sampled-data controller kernel (controller.hpp) at 100 Hz: N sub-steps of
+// the observer and gain laws (4 N evaluations with RK4, N with explicit Euler) plus one
+// evaluation of the law and the allocation. Measured numbers in docs/kernel.md.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -13,12 +13,14 @@ namespace {
 
 using namespace rovsmc;
 
-// Args: controller (0 antsmc, 1 ntsmc, 2 smc), sub-steps per update.
+// Args: controller (0 antsmc, 1 ntsmc, 2 smc), sub-steps per update, integrator (0 rk4,
+// 1 euler).
 void BM_KernelUpdate(benchmark::State& state) {
   static const char* const kNames[] = {"antsmc", "ntsmc", "smc"};
   ControllerKernelParameters p;
   p.controller = *preset(kNames[state.range(0)]);
   p.substeps = static_cast<int>(state.range(1));
+  p.integrator = state.range(2) == 1 ? Integrator::euler : Integrator::rk4;
   p.period = 0.01;
   OutputFeedbackController kernel(p);
   kernel.reset(Vec4::Zero(), Vec4::Constant(-0.2));
@@ -37,9 +39,11 @@ void BM_KernelUpdate(benchmark::State& state) {
     const ControllerKernelResult& out = kernel.update(t, y, r);
     benchmark::DoNotOptimize(out.command.data());
   }
-  state.SetLabel(std::string(kNames[state.range(0)]) + ", " + std::to_string(state.range(1)) +
-                 " sub-steps");
+  state.SetLabel(std::string(kNames[state.range(0)]) + ", " + std::to_string(state.range(1)) + " " +
+                 name(p.integrator) + " sub-steps");
 }
-BENCHMARK(BM_KernelUpdate)->ArgsProduct({{0, 1, 2}, {2, 10, 20, 50}})->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_KernelUpdate)
+    ->ArgsProduct({{0, 1, 2}, {2, 10, 20, 50, 200}, {0, 1}})
+    ->Unit(benchmark::kNanosecond);
 
 }  // namespace

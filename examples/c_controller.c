@@ -35,10 +35,12 @@ int main(void) {
   printf("bad config: %s: %s\n", rovsmc_status_string(status), message);
   if (status != ROVSMC_INVALID_ARGUMENT || controller != NULL) return 1;
 
-  /* ANTSMC at 50 Hz, 100 RK4 sub-steps (0.2 ms). */
+  /* ANTSMC at 50 Hz, 100 explicit Euler sub-steps (0.2 ms, an even number: the real-time
+     choice of docs/kernel.md; the default integrator is "rk4"). */
   rovsmc_controller_config_init(&config);
   config.period = 0.02;
   config.substeps = 100;
+  config.integrator = "euler";
   status = rovsmc_controller_create(&config, &controller, message, sizeof message);
   if (status != ROVSMC_OK) {
     fprintf(stderr, "cannot create the controller: %s\n", message);

@@ -92,7 +92,8 @@ sensor:
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
 # (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).
 # A controller runs continuously, as in the paper, unless it has `rate_hz: R` (sampled at R Hz,
-# its command held between samples; optional `substeps: N`, see docs/kernel.md).
+# its command held between samples; optional `substeps: N` and `integrator: rk4 | euler`, see
+# docs/kernel.md).
 controllers:
   antsmc:                           # ASMO (eq. 36) + adaptive NTSMC law (eqs. 37-41)
     observer:

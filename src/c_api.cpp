@@ -47,6 +47,12 @@ rovsmc::ControllerKernelParameters kernel_parameters_from_c(const rovsmc_control
         "rovsmc_controller_config.nominal_scale: " + std::to_string(c.nominal_scale) +
         " is out of range; allowed: nominal_scale > 0");
   }
+  const std::string method = c.integrator == nullptr ? "" : c.integrator;
+  const std::optional<Integrator> integrator = integrator_named(method);
+  if (!integrator) {
+    throw std::invalid_argument("rovsmc_controller_config.integrator: '" + method +
+                                "' is not an integrator; allowed: " + kIntegratorNames);
+  }
   ControllerKernelParameters k;
   k.nominal_vehicle = scaled(VehicleParameters{}, c.nominal_scale);
   k.thrusters.saturate = c.saturate != 0;
@@ -54,6 +60,7 @@ rovsmc::ControllerKernelParameters kernel_parameters_from_c(const rovsmc_control
   k.controller.law.boundary_layer.setConstant(c.boundary_layer);
   k.period = c.period;
   k.substeps = c.substeps;
+  k.integrator = *integrator;
   return k;
 }
 
@@ -67,6 +74,7 @@ void rovsmc_controller_config_init(rovsmc_controller_config* config) {
   config->preset = "antsmc";
   config->period = defaults.period;
   config->substeps = defaults.substeps;
+  config->integrator = rovsmc::name(defaults.integrator);
   config->nominal_scale = 0.8;
   config->boundary_layer = 0.0;
   config->saturate = 1;

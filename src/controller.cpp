@@ -5,7 +5,6 @@
 #include <string>
 
 #include "number_text.hpp"
-#include "rovsmc/rk4.hpp"
 
 namespace rovsmc {
 
@@ -60,6 +59,10 @@ void validate(const ControllerKernelParameters& p) {
   check("", "period", p.period, positive, "period > 0 [s]");
   if (p.substeps < 1 || p.substeps > 100000) {
     reject("substeps", std::to_string(p.substeps), "1 <= substeps <= 100000");
+  }
+  if (p.integrator != Integrator::rk4 && p.integrator != Integrator::euler) {
+    reject("integrator", std::to_string(static_cast<int>(p.integrator)),
+           "Integrator::rk4 or Integrator::euler");
   }
 
   // Nominal model: finite, inertia M0 = diag(m - X_udot, ...) positive definite.
@@ -148,14 +151,24 @@ const ControllerKernelResult& OutputFeedbackController::update(
     double t, const Vec4& measured_eta, const SignalSample& reference) noexcept {
   const PositionMeasurement y = PositionMeasurement::of(measured_eta);
   if (updates_ > 0) {
-    // 1. [t_(k-1), t_k]: y_k, f_(k-1) and s_(k-1) held; N RK4 sub-steps of h = T / N.
+    // 1. [t_(k-1), t_k]: y_k, f_(k-1) and s_(k-1) held; N sub-steps of h = T / N.
     const ControllerInputs held = law_.inputs(y, held_.command, held_.sliding_variable);
-    const auto rhs = [&](double, const ControllerState& x, ControllerState& rate) {
+    // (Inlined into both loops: the sub-steps are a serial chain, and a call per evaluation
+    // would put the state through memory twice.)
+    const auto rhs = [&](double, const ControllerState& x, ControllerState& rate)
+        __attribute__((always_inline)) {
       law_.derivative(x, held, rate);
     };
-    ControllerState k1, k2, k3, k4, scratch;
-    for (int i = 0; i < parameters_.substeps; ++i) {
-      rk4_step(rhs, 0.0, substep_, state_, k1, k2, k3, k4, scratch);
+    ControllerState k1;
+    if (parameters_.integrator == Integrator::euler) {
+      ControllerState x = state_;
+      for (int i = 0; i < parameters_.substeps; ++i) euler_step(rhs, 0.0, substep_, x, k1);
+      state_ = x;
+    } else {
+      ControllerState k2, k3, k4, scratch;
+      for (int i = 0; i < parameters_.substeps; ++i) {
+        rk4_step(rhs, 0.0, substep_, state_, k1, k2, k3, k4, scratch);
+      }
     }
   }
   // 2. Output at t_k from the updated estimate, the measured heading and r_k.

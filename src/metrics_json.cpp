@@ -113,6 +113,7 @@ std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSet
       w.string("mode", "sampled");
       w.number("rate_hz", run.sampling.rate_hz);
       w.number("substeps", run.sampling.resolved_substeps(settings.step));
+      w.string("integrator", name(run.sampling.integrator));
     } else {
       w.string("mode", "continuous");
     }

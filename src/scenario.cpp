@@ -127,7 +127,8 @@ sensor:
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
 # (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).
 # A controller runs continuously, as in the paper, unless it has `rate_hz: R` (sampled at R Hz,
-# its command held between samples; optional `substeps: N`, see docs/kernel.md).
+# its command held between samples; optional `substeps: N` and `integrator: rk4 | euler`, see
+# docs/kernel.md).
 controllers:
   antsmc:                           # ASMO (eq. 36) + adaptive NTSMC law (eqs. 37-41)
     observer:
@@ -674,8 +675,9 @@ constexpr std::array<std::string_view, 4> kSineKeys = {"amplitude", "frequency_h
 constexpr std::array<std::string_view, 4> kInitialKeys = {"eta", "nu", "eta_hat", "nu_hat"};
 constexpr std::array<std::string_view, 6> kSensorKeys = {"noise_std", "bias",    "quantization",
                                                          "rate_hz",   "latency", "seed"};
-constexpr std::array<std::string_view, 5> kControllerKeys = {"preset", "observer", "law", "rate_hz",
-                                                             "substeps"};
+constexpr std::array<std::string_view, 6> kControllerKeys = {"preset",  "observer", "law",
+                                                             "rate_hz", "substeps", "integrator"};
+constexpr std::array<std::string_view, 2> kIntegrators = {"rk4", "euler"};
 constexpr std::array<std::string_view, 3> kObserverKeys = {"gamma1", "gamma2",
                                                            "filter_time_constant"};
 constexpr std::array<std::string_view, 7> kLawKeys = {"alpha", "beta",           "k1",  "k2",
@@ -709,6 +711,23 @@ class Reader {
       }
     }
     fail(Origin{}, path, problem, allowed);
+  }
+
+  // A scalar that must be one of `allowed` (a `what` name: "preset", "integrator"); fails
+  // with the closest allowed name otherwise.
+  const std::string& name_in(const Tree& n, const std::string& path, std::string_view what,
+                             Keys allowed) const {
+    if (n.kind != Tree::Kind::kScalar) {
+      fail(n.origin, path, "expected a name, found " + describe(n), listed(allowed));
+    }
+    if (std::find(allowed.begin(), allowed.end(), n.scalar) == allowed.end()) {
+      const auto best = closest(n.scalar, allowed);
+      fail(n.origin, path,
+           "unknown " + std::string(what) + " '" + n.scalar + "'" +
+               (best ? " (did you mean '" + std::string(*best) + "'?)" : ""),
+           listed(allowed));
+    }
+    return n.scalar;
   }
 
   // A section: a map, or null for an empty one.
@@ -991,18 +1010,7 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
   // one, every key must be given; the first missing one is reported.
   std::optional<ControllerParameters> base;
   if (const Tree* p = node.find("preset")) {
-    const std::string p_path = path + ".preset";
-    if (p->kind != Tree::Kind::kScalar) {
-      fail(p->origin, p_path, "expected a preset name, found " + describe(*p), listed(kPresets));
-    }
-    base = preset(p->scalar);
-    if (!base) {
-      const auto best = closest(p->scalar, kPresets);
-      fail(p->origin, p_path,
-           "unknown preset '" + p->scalar + "'" +
-               (best ? " (did you mean '" + std::string(*best) + "'?)" : ""),
-           listed(kPresets));
-    }
+    base = preset(name_in(*p, path + ".preset", "preset", kPresets));
   } else {
     base = preset(key.name);
   }
@@ -1078,6 +1086,14 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
     }
     c.sampling.substeps = static_cast<int>(number(*n, p, kSubsteps));
     origins_[p] = n->origin;
+  }
+  if (const Tree* n = node.find("integrator")) {
+    const std::string p = path + ".integrator";
+    if (!node.find("rate_hz")) {
+      fail(n->origin, p, "integrator is given without rate_hz (a continuous controller has none)",
+           "integrator only with rate_hz");
+    }
+    c.sampling.integrator = *integrator_named(name_in(*n, p, "integrator", kIntegrators));
   }
   return c;
 }
@@ -1661,6 +1677,7 @@ std::string to_yaml(const Scenario& s) {
     if (c.sampling.sampled()) {  // continuous controllers have no rate_hz key
       e.line(2, "rate_hz", number_text(c.sampling.rate_hz));
       e.line(2, "substeps", std::to_string(c.sampling.resolved_substeps(s.simulation.step)));
+      e.line(2, "integrator", name(c.sampling.integrator));
     }
   }
   return e.take();

@@ -167,6 +167,7 @@ class SampledController {
     k.controller = p.controller;
     k.period = static_cast<double>(every) * step;  // exactly `every` plant steps
     k.substeps = p.sampling.resolved_substeps(step);
+    k.integrator = p.sampling.integrator;
     return k;
   }
 

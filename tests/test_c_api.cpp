@@ -21,11 +21,19 @@ void expect_same(const double* c, const Vec4& v, const char* what, int k) {
 }
 
 TEST(CApi, SameNumbersAsTheCppKernelBitForBit) {
-  for (const char* name : {"antsmc", "ntsmc", "smc"}) {
-    SCOPED_TRACE(name);
+  struct Case {
+    const char* preset;
+    const char* integrator;
+  };
+  for (const Case& each :
+       {Case{"antsmc", "rk4"}, Case{"ntsmc", "rk4"}, Case{"smc", "rk4"}, Case{"antsmc", "euler"}}) {
+    const char* name = each.preset;
+    SCOPED_TRACE(std::string(name) + " " + each.integrator);
     rovsmc_controller_config config;
     rovsmc_controller_config_init(&config);
+    EXPECT_STREQ(config.integrator, "rk4");
     config.preset = name;
+    config.integrator = each.integrator;
     config.period = 0.02;
     config.substeps = 40;
     config.boundary_layer = 0.02;
@@ -40,6 +48,7 @@ TEST(CApi, SameNumbersAsTheCppKernelBitForBit) {
     p.controller.law.boundary_layer.setConstant(0.02);
     p.period = 0.02;
     p.substeps = 40;
+    p.integrator = *integrator_named(each.integrator);
     OutputFeedbackController kernel(p);
 
     const double eta_hat0[4] = {0.01, -0.02, 0.03, 0.0};
@@ -90,6 +99,17 @@ TEST(CApi, ErrorsAreCodesAndMessages) {
             ROVSMC_INVALID_ARGUMENT);
   EXPECT_NE(std::string(message).find("'antsmx' is not a preset"), std::string::npos);
   config.preset = nullptr;
+  EXPECT_EQ(rovsmc_controller_create(&config, &c, message, sizeof message),
+            ROVSMC_INVALID_ARGUMENT);
+
+  rovsmc_controller_config_init(&config);
+  config.integrator = "rk45";
+  EXPECT_EQ(rovsmc_controller_create(&config, &c, message, sizeof message),
+            ROVSMC_INVALID_ARGUMENT);
+  EXPECT_STREQ(message,
+               "rovsmc_controller_config.integrator: 'rk45' is not an integrator; allowed: rk4 or "
+               "euler");
+  config.integrator = nullptr;
   EXPECT_EQ(rovsmc_controller_create(&config, &c, message, sizeof message),
             ROVSMC_INVALID_ARGUMENT);
 

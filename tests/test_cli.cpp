@@ -250,7 +250,8 @@ TEST(Cli, SampledControllerRunsRoundTripsAndFailsLikeAContinuousOne) {
   EXPECT_EQ(lines(read(a / "ntsmc.csv"))[0], kHeader);
   const Result printed = rovsmc("scenario " + kShort + rate);
   ASSERT_EQ(printed.status, 0) << printed.output;
-  EXPECT_NE(printed.output.find("    rate_hz: 50\n    substeps: 100\n"), std::string::npos)
+  EXPECT_NE(printed.output.find("    rate_hz: 50\n    substeps: 100\n    integrator: rk4\n"),
+            std::string::npos)
       << printed.output;
   const fs::path file = write_file(b, "resolved.yaml", printed.output);
   ASSERT_EQ(rovsmc("run -q --controller ntsmc --scenario " + file.string() + " --out " + b.string())
@@ -270,14 +271,14 @@ TEST(Cli, SampledControllerRunsRoundTripsAndFailsLikeAContinuousOne) {
   EXPECT_EQ(listing(c), (std::vector<std::string>{"metrics.json", "smc.partial.csv"}));
 }
 
-// metrics.json says how each controller ran: continuous, or sampled with its rate and the
-// resolved number of sub-steps.
+// metrics.json says how each controller ran: continuous, or sampled with its rate, the
+// resolved number of sub-steps and their integrator.
 TEST(Cli, MetricsRecordHowEachControllerRan) {
   const fs::path dir = fresh_dir("sampling_record");
   const Result r = rovsmc("run " + kShort +
                           " -q --set controllers.ntsmc.rate_hz=50"
                           " --set controllers.smc.rate_hz=100 --set controllers.smc.substeps=7"
-                          " --out " +
+                          " --set controllers.smc.integrator=euler --out " +
                           dir.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string metrics = read(dir / "metrics.json");
@@ -289,10 +290,13 @@ TEST(Cli, MetricsRecordHowEachControllerRan) {
             std::string::npos)
       << metrics;
   EXPECT_NE(block("ntsmc").find("\"mode\": \"sampled\",\n        \"rate_hz\": 50,\n"
-                                "        \"substeps\": 100\n"),
+                                "        \"substeps\": 100,\n"
+                                "        \"integrator\": \"rk4\"\n"),
             std::string::npos)
       << metrics;
-  EXPECT_NE(block("smc").find("\"rate_hz\": 100,\n        \"substeps\": 7\n"), std::string::npos)
+  EXPECT_NE(block("smc").find("\"rate_hz\": 100,\n        \"substeps\": 7,\n"
+                              "        \"integrator\": \"euler\"\n"),
+            std::string::npos)
       << metrics;
 }
 

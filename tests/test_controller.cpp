@@ -152,6 +152,47 @@ TEST(Kernel, LaterUpdatesIntegrateTheLatestMeasurementWithTheHeldCommand) {
   EXPECT_TRUE(same_bits(again.tau, first.tau));
 }
 
+TEST(Kernel, EulerSubstepsAreForwardEulerOnTheSameDerivative) {
+  ControllerKernelParameters p;
+  p.period = 0.01;
+  p.substeps = 8;
+  p.integrator = Integrator::euler;
+  OutputFeedbackController kernel(p);
+  ControllerKernelParameters p_rk4 = p;
+  p_rk4.integrator = Integrator::rk4;
+  OutputFeedbackController rk4(p_rk4);
+  for (OutputFeedbackController* k : {&kernel, &rk4}) {
+    k->reset(Vec4::Zero(), Vec4::Constant(-0.2));
+    k->update(0.0, Vec4::Constant(-0.2), reference_at(0.0));
+  }
+  const ControllerKernelResult first = kernel.result();
+  const ControllerState before = kernel.state();
+  const Vec4 y1(-0.19, -0.18, -0.2, -0.21);
+  const SignalSample r1 = reference_at(0.01);
+  const ControllerKernelResult second = kernel.update(0.01, y1, r1);
+  rk4.update(0.01, y1, r1);
+
+  // By hand: 8 steps x += h f(x) of h = T/8, with y1, f_0 and s_0 held.
+  const OutputFeedbackLaw& law = kernel.law();
+  const ControllerInputs held =
+      law.inputs(PositionMeasurement::of(y1), first.command, first.sliding_variable);
+  ControllerState::Vector x = before.x;
+  for (int i = 0; i < 8; ++i) {
+    ControllerState rate;
+    law.derivative(ControllerState{x}, held, rate);
+    x += 0.00125 * rate.x;
+  }
+  // Equal up to the compiler's contraction of a * b + c into one FMA, which can differ
+  // between the kernel's loop and this one (seen: 3.5e-18 on K).
+  EXPECT_LT((kernel.state().x - x).cwiseAbs().maxCoeff(), 1e-15 * (1.0 + x.cwiseAbs().maxCoeff()))
+      << (kernel.state().x - x).transpose();
+  ControllerOutput expected;
+  law.output(kernel.state(), std::cos(y1[3]), std::sin(y1[3]), r1, expected);
+  EXPECT_TRUE(same_bits(second.tau, expected.tau));
+  // The method matters: RK4 over the same period lands elsewhere.
+  EXPECT_GT((rk4.state().x - x).cwiseAbs().maxCoeff(), 1e-6);
+}
+
 TEST(Kernel, ReferenceGivenApartIsTheSame) {
   OutputFeedbackController a, b;
   for (int k = 0; k < 50; ++k) {
@@ -195,6 +236,11 @@ TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
                                        "controller.observer.filter_time_constant = 2"),
             std::string::npos);
   p = {};
+  p.integrator = static_cast<Integrator>(7);
+  EXPECT_EQ(construction_error(p),
+            "ControllerKernelParameters.integrator: 7 is out of range; allowed: Integrator::rk4 "
+            "or Integrator::euler");
+  p = {};
   p.controller.law.alpha[2] = 2.5;
   EXPECT_EQ(construction_error(p),
             "ControllerKernelParameters.controller.law.alpha[2]: 2.5 is out of range; allowed: "
@@ -223,11 +269,11 @@ struct Positions : LogSink {
   void write(const LogRow& row) override { eta.push_back(row.state->eta()); }
 };
 
-SimulationResult run(const ControllerParameters& controller, double rate_hz, double duration,
-                     LogSink* sink = nullptr) {
+SimulationResult run(const ControllerParameters& controller, const ControllerSampling& sampling,
+                     double duration, LogSink* sink = nullptr) {
   ClosedLoopParameters p;
   p.controller = controller;
-  p.sampling.rate_hz = rate_hz;
+  p.sampling = sampling;
   SimulationSettings settings;
   settings.duration = duration;
   settings.settling_time = duration > 5.0 ? 5.0 : 0.0;
@@ -235,14 +281,28 @@ SimulationResult run(const ControllerParameters& controller, double rate_hz, dou
 }
 
 // max |eta_sampled - eta_continuous| over the first half second.
-double transient_gap(const ControllerParameters& c, const Positions& continuous, double rate_hz) {
+SimulationResult run(const ControllerParameters& controller, double rate_hz, double duration,
+                     LogSink* sink = nullptr) {
+  ControllerSampling sampling;
+  sampling.rate_hz = rate_hz;
+  return run(controller, sampling, duration, sink);
+}
+
+double transient_gap(const ControllerParameters& c, const Positions& continuous,
+                     const ControllerSampling& sampling) {
   Positions sampled;
-  EXPECT_TRUE(run(c, rate_hz, 0.5, &sampled).ok);
+  EXPECT_TRUE(run(c, sampling, 0.5, &sampled).ok);
   double gap = 0.0;
   for (std::size_t k = 0; k < sampled.eta.size(); ++k) {
     gap = std::max(gap, (sampled.eta[k] - continuous.eta[k]).cwiseAbs().maxCoeff());
   }
   return gap;
+}
+
+double transient_gap(const ControllerParameters& c, const Positions& continuous, double rate_hz) {
+  ControllerSampling sampling;
+  sampling.rate_hz = rate_hz;
+  return transient_gap(c, continuous, sampling);
 }
 
 TEST(SampledSimulation, TransientApproachesTheContinuousRunAsTheRateGoesUp) {
@@ -262,6 +322,36 @@ TEST(SampledSimulation, TransientApproachesTheContinuousRunAsTheRateGoesUp) {
     EXPECT_LT(at_50, 1e-3);
     EXPECT_LT(at_5000, at_500);
     EXPECT_LT(at_500, at_50);
+  }
+}
+
+TEST(SampledSimulation, EulerSubstepsTrackAtLeastAsWellAsTheContinuousRun) {
+  // The real-time configuration of docs/kernel.md: 100 Hz, 50 explicit Euler sub-steps
+  // (h = 0.2 ms). Euler is first order, so over the transient it departs from the continuous
+  // run (RK4 at the same h) by O(h): measured max gaps 1.1-2.0e-4 m over the first 0.5 s at
+  // 5 kHz, against 4e-6 m for RK4 sub-steps; changing RK4's own sub-steps there moves the run
+  // by up to 8e-4 m. In the sliding regime it tracks as well as the continuous run: measured
+  // tracking RMS after 5 s 0.37-1.02 x the continuous run's (15-s runs), convergence times
+  // within 0.15 s or earlier.
+  for (const char* name : {"antsmc", "ntsmc", "smc"}) {
+    SCOPED_TRACE(name);
+    const ControllerParameters c = *preset(name);
+    Positions transient;
+    ASSERT_TRUE(run(c, 0.0, 0.5, &transient).ok);
+    ControllerSampling euler;
+    euler.integrator = Integrator::euler;
+    euler.rate_hz = 5000.0;
+    EXPECT_LT(transient_gap(c, transient, euler), 5e-4);
+
+    euler.rate_hz = 100.0;
+    const SimulationResult continuous = run(c, 0.0, 15.0);
+    const SimulationResult sampled = run(c, euler, 15.0);
+    ASSERT_TRUE(continuous.ok && sampled.ok);
+    for (int i = 0; i < kDof; ++i) {
+      EXPECT_LT(sampled.metrics.tracking_rms[i], 1.25 * continuous.metrics.tracking_rms[i]) << i;
+      EXPECT_LT(sampled.metrics.convergence_time[i], continuous.metrics.convergence_time[i] + 0.25)
+          << i;
+    }
   }
 }
 

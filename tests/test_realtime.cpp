@@ -152,20 +152,23 @@ TEST(RealTime, CsvLoggedSimulationDoesNotAllocateOnTheLoopThread) {
 
 TEST(RealTime, KernelUpdateDoesNotAllocate) {
   for (const auto& controller : {antsmc_preset(), ntsmc_preset(), smc_preset()}) {
-    ControllerKernelParameters p;
-    p.controller = controller;
-    OutputFeedbackController kernel(p);
-    const SineSignal reference(uniform_sine(0.1, 0.05));
-    const SignalSample r0 = reference.sample(0.0);
-    AllocationCounter counter;
-    kernel.reset(Vec4::Zero(), Vec4::Constant(-0.2));
-    for (int k = 0; k < 500; ++k) {
-      const double t = 0.01 * k;
-      const SignalSample r = reference.sample(t);
-      const ControllerKernelResult& out = kernel.update(t, Vec4::Constant(-0.2 + 0.001 * k), r);
-      kernel.update(t, out.eta_hat, r0.value, r0.rate, r0.acceleration);
+    for (Integrator integrator : {Integrator::rk4, Integrator::euler}) {
+      ControllerKernelParameters p;
+      p.controller = controller;
+      p.integrator = integrator;
+      OutputFeedbackController kernel(p);
+      const SineSignal reference(uniform_sine(0.1, 0.05));
+      const SignalSample r0 = reference.sample(0.0);
+      AllocationCounter counter;
+      kernel.reset(Vec4::Zero(), Vec4::Constant(-0.2));
+      for (int k = 0; k < 500; ++k) {
+        const double t = 0.01 * k;
+        const SignalSample r = reference.sample(t);
+        const ControllerKernelResult& out = kernel.update(t, Vec4::Constant(-0.2 + 0.001 * k), r);
+        kernel.update(t, out.eta_hat, r0.value, r0.rate, r0.acceleration);
+      }
+      EXPECT_EQ(counter.count(), 0) << name(integrator);
     }
-    EXPECT_EQ(counter.count(), 0);
   }
 }
 

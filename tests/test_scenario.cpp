@@ -158,6 +158,7 @@ void expect_identical(const Scenario& a, const Scenario& b) {
                 "controllers." + a.controllers[i].name);
     EXPECT_TRUE(same(a.controllers[i].sampling.rate_hz, b.controllers[i].sampling.rate_hz));
     EXPECT_EQ(a.controllers[i].sampling.substeps, b.controllers[i].sampling.substeps);
+    EXPECT_EQ(a.controllers[i].sampling.integrator, b.controllers[i].sampling.integrator);
   }
 }
 
@@ -1171,7 +1172,7 @@ TEST(SensorBlock, RoundTripsBitForBit) {
   EXPECT_EQ(to_yaml(back), text);
 }
 
-// Sampled-data controllers: controllers.NAME.rate_hz and substeps.
+// Sampled-data controllers: controllers.NAME.rate_hz, substeps and integrator.
 
 TEST(Sampling, AbsentIsContinuous) {
   for (const NamedController& c : default_scenario().controllers) {
@@ -1184,24 +1185,31 @@ TEST(Sampling, AbsentIsContinuous) {
 }
 
 TEST(Sampling, ParsedFromTheFileAndFromSet) {
-  const Scenario s = parse_scenario("controllers:\n  antsmc: {rate_hz: 100, substeps: 25}\n", "x");
+  const Scenario s = parse_scenario(
+      "controllers:\n  antsmc: {rate_hz: 100, substeps: 25, integrator: euler}\n", "x");
   EXPECT_EQ(s.controllers[0].sampling.rate_hz, 100.0);
   EXPECT_EQ(s.controllers[0].sampling.substeps, 25);
+  EXPECT_EQ(s.controllers[0].sampling.integrator, Integrator::euler);
   const Scenario o = default_scenario_with({"controllers.ntsmc.rate_hz=50"});
   EXPECT_FALSE(o.find("antsmc")->sampling.sampled());
   EXPECT_EQ(o.find("ntsmc")->sampling.rate_hz, 50.0);
   EXPECT_EQ(o.find("ntsmc")->sampling.substeps, 0);  // period / step
+  EXPECT_EQ(o.find("ntsmc")->sampling.integrator, Integrator::rk4);
+  const Scenario e =
+      default_scenario_with({"controllers.smc.rate_hz=100", "controllers.smc.integrator=euler"});
+  EXPECT_EQ(e.find("smc")->sampling.integrator, Integrator::euler);
 }
 
 TEST(Sampling, RoundTripsWithSubstepsResolved) {
   const Scenario s =
       default_scenario_with({"controllers.antsmc.rate_hz=200", "controllers.smc.rate_hz=20",
-                             "controllers.smc.substeps=20"});
+                             "controllers.smc.substeps=20", "controllers.smc.integrator=euler"});
   const std::string text = to_yaml(s);
-  EXPECT_TRUE(contains(text, "    rate_hz: 200\n    substeps: 25\n")) << text;
-  EXPECT_TRUE(contains(text, "    rate_hz: 20\n    substeps: 20\n")) << text;
+  EXPECT_TRUE(contains(text, "    rate_hz: 200\n    substeps: 25\n    integrator: rk4\n")) << text;
+  EXPECT_TRUE(contains(text, "    rate_hz: 20\n    substeps: 20\n    integrator: euler\n")) << text;
   const Scenario back = parse_scenario(text, "resolved.yaml");
   EXPECT_EQ(back.find("antsmc")->sampling.substeps, 25);
+  EXPECT_EQ(back.find("smc")->sampling.integrator, Integrator::euler);
   EXPECT_EQ(to_yaml(back), text);
   EXPECT_FALSE(back.find("ntsmc")->sampling.sampled());
 }
@@ -1236,6 +1244,13 @@ TEST(Sampling, BadValuesAreRejected) {
       parse_scenario("controllers:\n  antsmc: {rate_hz: 0.01, substeps: 20000}\n", "x"));
   EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 100, sub_steps: 2}\n"),
                        "did you mean 'substeps'?"));
+  EXPECT_EQ(parse_error("controllers:\n  antsmc: {rate_hz: 100, integrator: eluer}\n"),
+            "x.yaml:2:38: controllers.antsmc.integrator: unknown integrator 'eluer' (did you mean "
+            "'euler'?); allowed: rk4, euler");
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 100, integrator: [rk4]}\n"),
+                       "controllers.antsmc.integrator: expected a name, found a"));
+  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {integrator: euler}\n"),
+                       "integrator is given without rate_hz"));
 }
 
 }  // namespace

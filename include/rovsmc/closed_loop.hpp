@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "rovsmc/control_law.hpp"
+#include "rovsmc/integrator.hpp"
 #include "rovsmc/observer.hpp"
 #include "rovsmc/output_feedback.hpp"
 #include "rovsmc/presets.hpp"
@@ -80,9 +81,11 @@ struct ControllerSampling {
   /// this rate, its command held between samples [Hz]. 1 / rate_hz must be an integer multiple
   /// of the simulation step.
   double rate_hz = 0.0;
-  /// RK4 sub-steps of the kernel per control period; 0: period / simulation step (the
-  /// observer integrated at the plant's step).
+  /// Sub-steps of the kernel per control period; 0: period / simulation step (the observer
+  /// integrated at the plant's step).
   int substeps = 0;
+  /// The kernel's sub-step method (integrator.hpp).
+  Integrator integrator = Integrator::rk4;
 
   bool sampled() const { return rate_hz > 0.0; }
   /// Plant steps of `step` per control period: round(1 / (rate_hz step)), at least 1.

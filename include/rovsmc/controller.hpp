@@ -5,7 +5,8 @@
 // Timing of update k, at t_k = t_(k-1) + T, with the measurement y_k taken at t_k:
 //
 //   1. integrate the controller state xi = (eta_hat, nu_hat, z, gamma2, K) over
-//      [t_(k-1), t_k] with N RK4 sub-steps of h = T / N, everything else held (ZOH):
+//      [t_(k-1), t_k] with N sub-steps of h = T / N (RK4, or explicit Euler; integrator.hpp),
+//      everything else held (ZOH):
 //        xi_dot = F(xi; y_k, psi_m = (y_k)_4, tau_obs = B f_(k-1), s_(k-1))
 //      (observer eqs. 36/62 driven by the latest measurement and the command that was applied
 //      over the interval; K_dot = p (-eps K + |s_(k-1)|), eq. 40, driven by the sliding
@@ -23,19 +24,23 @@
 // validated once, in the constructor.
 #pragma once
 
+#include "rovsmc/integrator.hpp"
 #include "rovsmc/output_feedback.hpp"
 
 namespace rovsmc {
 
 /// Everything the kernel needs. Defaults: the paper's nominal model (0.8 x Table I), Table I's
-/// thrusters, ANTSMC (Table II), 100 Hz with 50 sub-steps (h = 0.2 ms, the paper's step).
+/// thrusters, ANTSMC (Table II), 100 Hz with 50 RK4 sub-steps (h = 0.2 ms, the paper's step).
 struct ControllerKernelParameters {
   /// The model the observer and the law use (M0, C0, D0, g0).
   VehicleParameters nominal_vehicle = scaled(VehicleParameters{}, 0.8);
   ThrusterParameters thrusters;  ///< allocation B+, limits (the lag is not used here)
   ControllerParameters controller = antsmc_preset();
   double period = 0.01;  ///< T, the control period [s], > 0
-  int substeps = 50;     ///< N, RK4 sub-steps per period, 1 ... 100000, with T / N <= T_f
+  int substeps = 50;     ///< N, sub-steps per period, 1 ... 100000, with T / N <= T_f
+  /// The sub-steps' method. RK4 is the robust default; explicit Euler costs a quarter per
+  /// sub-step and, with an even N and h <= 0.25 ms, tracks better (docs/kernel.md).
+  Integrator integrator = Integrator::rk4;
 };
 
 /// Throws std::invalid_argument naming the first invalid field, its value and the allowed

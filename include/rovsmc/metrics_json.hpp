@@ -18,10 +18,10 @@ struct RunRecord {
 
 /// The JSON document (UTF-8, 2-space indent, keys in a fixed order, non-finite as null,
 /// numbers in shortest round-trip form). Each controller's "sampling" is
-/// {"mode": "continuous"} or {"mode": "sampled", "rate_hz": R, "substeps": N} (N resolved
-/// with the settings' step). `scenario_source` names where the scenario came from.
-/// `boundary_layer`, when given, is recorded as the top-level "boundary_layer" (the Delta of
-/// eq. 65 used by the `_bl` runs of `rovsmc paper`).
+/// {"mode": "continuous"} or {"mode": "sampled", "rate_hz": R, "substeps": N, "integrator":
+/// "rk4" | "euler"} (N resolved with the settings' step). `scenario_source` names where the
+/// scenario came from. `boundary_layer`, when given, is recorded as the top-level "boundary_layer"
+/// (the Delta of eq. 65 used by the `_bl` runs of `rovsmc paper`).
 std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
                          const std::string& scenario_source,
                          std::optional<double> boundary_layer = std::nullopt);

@@ -133,8 +133,8 @@ class OutputFeedbackLaw {
   }
 
   /// d/dt of the controller state: observer (eqs. 36/62) and K (eq. 40; zero when fixed).
-  void derivative(const ControllerState& state, const ControllerInputs& in,
-                  ControllerState& rate) const {
+  [[gnu::always_inline]] void derivative(const ControllerState& state, const ControllerInputs& in,
+                                         ControllerState& rate) const {
     const ObserverState o{state.eta_hat(), state.nu_hat(), state.filter(), state.gamma2()};
     ObserverState o_rate;
     observer_.derivative(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,

@@ -37,12 +37,13 @@ enum rovsmc_status {
 /** The kernel's configuration: one of the paper's presets (Table II) on the paper's nominal
  * model (Table I scaled by nominal_scale) and thrusters (Table I). */
 typedef struct rovsmc_controller_config {
-  const char* preset;    /**< "antsmc", "ntsmc" or "smc" */
-  double period;         /**< control period T [s], > 0 */
-  int substeps;          /**< RK4 sub-steps per period, 1..100000, with T / substeps <= 0.005 s */
-  double nominal_scale;  /**< nominal model = nominal_scale x Table I (paper: 0.8), > 0 */
-  double boundary_layer; /**< Delta of eq. (65) on every DOF; 0 switches with sgn(s) */
-  int saturate;          /**< non-zero: clamp commands to [-3.2, 1.6] N (Table I) */
+  const char* preset;     /**< "antsmc", "ntsmc" or "smc" */
+  double period;          /**< control period T [s], > 0 */
+  int substeps;           /**< sub-steps per period, 1..100000, with T / substeps <= 0.005 s */
+  const char* integrator; /**< sub-step method: "rk4" (default) or "euler" (docs/kernel.md) */
+  double nominal_scale;   /**< nominal model = nominal_scale x Table I (paper: 0.8), > 0 */
+  double boundary_layer;  /**< Delta of eq. (65) on every DOF; 0 switches with sgn(s) */
+  int saturate;           /**< non-zero: clamp commands to [-3.2, 1.6] N (Table I) */
 } rovsmc_controller_config;
 
 /** One update's result (see ControllerKernelResult). */
