@@ -47,11 +47,13 @@ rovsmc::ControllerKernelParameters kernel_parameters_from_c(const rovsmc_control
         "rovsmc_controller_config.nominal_scale: " + std::to_string(c.nominal_scale) +
         " is out of range; allowed: nominal_scale > 0");
   }
-  const std::string method = c.integrator == nullptr ? "" : c.integrator;
-  const std::optional<Integrator> integrator = integrator_named(method);
+  const std::optional<Integrator> integrator =
+      c.integrator == nullptr ? std::nullopt : integrator_named(c.integrator);
   if (!integrator) {
-    throw std::invalid_argument("rovsmc_controller_config.integrator: '" + method +
-                                "' is not an integrator; allowed: " + kIntegratorNames);
+    throw std::invalid_argument(
+        "rovsmc_controller_config.integrator: " +
+        (c.integrator == nullptr ? std::string("NULL") : "'" + std::string(c.integrator) + "'") +
+        " is not an integrator; allowed: " + kIntegratorNames);
   }
   ControllerKernelParameters k;
   k.nominal_vehicle = scaled(VehicleParameters{}, c.nominal_scale);

@@ -115,7 +115,8 @@ void validate(const ControllerKernelParameters& p) {
   check("", "controller.law.boundary_layer", l.boundary_layer, non_negative, "boundary_layer >= 0");
   check_gain("controller.law.gain", l.gain);
 
-  // The sub-step must resolve the equivalent-injection filter (RK4 on z_dot = -z / T_f).
+  // The sub-step must resolve the equivalent-injection filter (z_dot = -z / T_f; explicit Euler is
+  // stable for h < 2 T_f).
   const double h = p.period / p.substeps;
   if (h > o.filter_time_constant) {
     reject("substeps", std::to_string(p.substeps),

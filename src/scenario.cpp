@@ -713,12 +713,13 @@ class Reader {
     fail(Origin{}, path, problem, allowed);
   }
 
-  // A scalar that must be one of `allowed` (a `what` name: "preset", "integrator"); fails
-  // with the closest allowed name otherwise.
+  // A scalar that must be one of `allowed`, the names of a `what` ("preset"; `a_what`:
+  // "a preset"); fails with the closest allowed name otherwise.
   const std::string& name_in(const Tree& n, const std::string& path, std::string_view what,
-                             Keys allowed) const {
+                             std::string_view a_what, Keys allowed) const {
     if (n.kind != Tree::Kind::kScalar) {
-      fail(n.origin, path, "expected a name, found " + describe(n), listed(allowed));
+      fail(n.origin, path, "expected the name of " + std::string(a_what) + ", found " + describe(n),
+           listed(allowed));
     }
     if (std::find(allowed.begin(), allowed.end(), n.scalar) == allowed.end()) {
       const auto best = closest(n.scalar, allowed);
@@ -1010,7 +1011,7 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
   // one, every key must be given; the first missing one is reported.
   std::optional<ControllerParameters> base;
   if (const Tree* p = node.find("preset")) {
-    base = preset(name_in(*p, path + ".preset", "preset", kPresets));
+    base = preset(name_in(*p, path + ".preset", "preset", "a preset", kPresets));
   } else {
     base = preset(key.name);
   }
@@ -1093,7 +1094,8 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
       fail(n->origin, p, "integrator is given without rate_hz (a continuous controller has none)",
            "integrator only with rate_hz");
     }
-    c.sampling.integrator = *integrator_named(name_in(*n, p, "integrator", kIntegrators));
+    c.sampling.integrator =
+        *integrator_named(name_in(*n, p, "integrator", "an integrator", kIntegrators));
   }
   return c;
 }
@@ -1326,7 +1328,7 @@ void Reader::check_sensor(const Scenario& s) const {
 }
 
 // A sampled controller's period 1 / rate_hz is a whole number of simulation steps, and its
-// kernel's RK4 sub-step resolves the equivalent-injection filter (as the plant step must).
+// kernel's sub-step resolves the equivalent-injection filter (as the plant step must).
 void Reader::check_sampling(const Scenario& s) const {
   const double h = s.simulation.step;
   for (const NamedController& c : s.controllers) {
@@ -1356,7 +1358,7 @@ void Reader::check_sampling(const Scenario& s) const {
                         " steps, and as many kernel sub-steps by default",
                     "at most 100000 sub-steps: a higher rate_hz, or substeps given explicitly");
     }
-    const int substeps = c.sampling.substeps > 0 ? c.sampling.substeps : static_cast<int>(whole);
+    const int substeps = c.sampling.resolved_substeps(h);
     const double substep = whole * h / substeps;
     const double t_f = c.parameters.observer.filter_time_constant;
     if (substep > t_f) {

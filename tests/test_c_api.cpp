@@ -107,11 +107,14 @@ TEST(CApi, ErrorsAreCodesAndMessages) {
   EXPECT_EQ(rovsmc_controller_create(&config, &c, message, sizeof message),
             ROVSMC_INVALID_ARGUMENT);
   EXPECT_STREQ(message,
-               "rovsmc_controller_config.integrator: 'rk45' is not an integrator; allowed: rk4 or "
+               "rovsmc_controller_config.integrator: 'rk45' is not an integrator; allowed: rk4, "
                "euler");
   config.integrator = nullptr;
   EXPECT_EQ(rovsmc_controller_create(&config, &c, message, sizeof message),
             ROVSMC_INVALID_ARGUMENT);
+  EXPECT_STREQ(message,
+               "rovsmc_controller_config.integrator: NULL is not an integrator; allowed: rk4, "
+               "euler");
 
   // A short buffer gets a truncated, terminated message; a null one nothing.
   rovsmc_controller_config_init(&config);

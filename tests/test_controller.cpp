@@ -325,14 +325,16 @@ TEST(SampledSimulation, TransientApproachesTheContinuousRunAsTheRateGoesUp) {
   }
 }
 
-TEST(SampledSimulation, EulerSubstepsTrackAtLeastAsWellAsTheContinuousRun) {
+TEST(SampledSimulation, EulerSubstepsTrackLikeTheContinuousRun) {
   // The real-time configuration of docs/kernel.md: 100 Hz, 50 explicit Euler sub-steps
   // (h = 0.2 ms). Euler is first order, so over the transient it departs from the continuous
-  // run (RK4 at the same h) by O(h): measured max gaps 1.1-2.0e-4 m over the first 0.5 s at
-  // 5 kHz, against 4e-6 m for RK4 sub-steps; changing RK4's own sub-steps there moves the run
-  // by up to 8e-4 m. In the sliding regime it tracks as well as the continuous run: measured
-  // tracking RMS after 5 s 0.37-1.02 x the continuous run's (15-s runs), convergence times
-  // within 0.15 s or earlier.
+  // run (RK4 at the same h) by O(h): at 5 kHz with one sub-step per period (h = the plant's
+  // step) the measured max gaps over the first 0.5 s are 1.1-2.0e-4 m, against 4e-6 m for an
+  // RK4 sub-step; refining either method's sub-steps there moves the run by up to 8e-4 m,
+  // because the continuous run is itself a 0.2-ms discretization of a switching system. In
+  // the sliding regime it tracks like the continuous run: measured tracking RMS after 5 s
+  // 0.37-1.02 x the continuous run's (15-s runs, ideal sensor), convergence times within
+  // 0.16 s or earlier.
   for (const char* name : {"antsmc", "ntsmc", "smc"}) {
     SCOPED_TRACE(name);
     const ControllerParameters c = *preset(name);
@@ -341,9 +343,11 @@ TEST(SampledSimulation, EulerSubstepsTrackAtLeastAsWellAsTheContinuousRun) {
     ControllerSampling euler;
     euler.integrator = Integrator::euler;
     euler.rate_hz = 5000.0;
+    euler.substeps = 1;  // the default would be 2: even, for Euler
     EXPECT_LT(transient_gap(c, transient, euler), 5e-4);
 
     euler.rate_hz = 100.0;
+    euler.substeps = 0;  // 50
     const SimulationResult continuous = run(c, 0.0, 15.0);
     const SimulationResult sampled = run(c, euler, 15.0);
     ASSERT_TRUE(continuous.ok && sampled.ok);

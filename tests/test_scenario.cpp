@@ -1200,6 +1200,23 @@ TEST(Sampling, ParsedFromTheFileAndFromSet) {
   EXPECT_EQ(e.find("smc")->sampling.integrator, Integrator::euler);
 }
 
+TEST(Sampling, EulersDefaultSubstepsAreEven) {
+  // period / step, plus one when odd (docs/kernel.md: an odd Euler count chatters).
+  const Scenario s =
+      default_scenario_with({"controllers.antsmc.rate_hz=200",
+                             "controllers.antsmc.integrator=euler", "controllers.ntsmc.rate_hz=200",
+                             "controllers.smc.rate_hz=100", "controllers.smc.integrator=euler"});
+  EXPECT_EQ(s.find("antsmc")->sampling.resolved_substeps(s.simulation.step), 26);
+  EXPECT_EQ(s.find("ntsmc")->sampling.resolved_substeps(s.simulation.step), 25);  // RK4
+  EXPECT_EQ(s.find("smc")->sampling.resolved_substeps(s.simulation.step), 50);
+  EXPECT_TRUE(contains(to_yaml(s), "    rate_hz: 200\n    substeps: 26\n    integrator: euler\n"));
+  // Given explicitly, an odd count is the user's choice.
+  const Scenario odd = default_scenario_with({"controllers.antsmc.rate_hz=200",
+                                              "controllers.antsmc.integrator=euler",
+                                              "controllers.antsmc.substeps=25"});
+  EXPECT_EQ(odd.find("antsmc")->sampling.resolved_substeps(odd.simulation.step), 25);
+}
+
 TEST(Sampling, RoundTripsWithSubstepsResolved) {
   const Scenario s =
       default_scenario_with({"controllers.antsmc.rate_hz=200", "controllers.smc.rate_hz=20",
@@ -1247,8 +1264,9 @@ TEST(Sampling, BadValuesAreRejected) {
   EXPECT_EQ(parse_error("controllers:\n  antsmc: {rate_hz: 100, integrator: eluer}\n"),
             "x.yaml:2:38: controllers.antsmc.integrator: unknown integrator 'eluer' (did you mean "
             "'euler'?); allowed: rk4, euler");
-  EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {rate_hz: 100, integrator: [rk4]}\n"),
-                       "controllers.antsmc.integrator: expected a name, found a"));
+  EXPECT_TRUE(
+      contains(parse_error("controllers:\n  antsmc: {rate_hz: 100, integrator: [rk4]}\n"),
+               "controllers.antsmc.integrator: expected the name of an integrator, found a"));
   EXPECT_TRUE(contains(parse_error("controllers:\n  antsmc: {integrator: euler}\n"),
                        "integrator is given without rate_hz"));
 }

@@ -242,6 +242,20 @@ TEST(StudyFile, SweepIsAGridTimesSamples) {
   EXPECT_EQ(rovsmc::draw_sample(s, 11).values, (std::vector<std::string>{"1", "0.2"}));
 }
 
+TEST(StudyFile, TheKernelsIntegratorCanBeSwept) {
+  // docs/kernel.md's comparison of the two sub-step methods on a user's own scenario.
+  const Study s = parse(
+      "set: [controllers.antsmc.rate_hz=100]\ncontrollers: [antsmc]\nsamples: 1\nsweep:\n"
+      "  controllers.antsmc.integrator: {values: [rk4, euler]}\n"
+      "  controllers.antsmc.substeps: {values: [25, 50]}\n");
+  EXPECT_EQ(s.total_samples(), 4);
+  const rovsmc::Scenario last = rovsmc::sample_scenario(s, rovsmc::draw_sample(s, 3));
+  EXPECT_EQ(last.find("antsmc")->sampling.integrator, rovsmc::Integrator::euler);
+  EXPECT_EQ(last.find("antsmc")->sampling.substeps, 50);
+  const rovsmc::Scenario first = rovsmc::sample_scenario(s, rovsmc::draw_sample(s, 0));
+  EXPECT_EQ(first.find("antsmc")->sampling.integrator, rovsmc::Integrator::rk4);
+}
+
 TEST(StudyFile, BadFilesAreRejectedWithLocationKeyAndAllowedRange) {
   EXPECT_EQ(error_of("sampels: 3\n"),
             "study.yaml:1:1: sampels: unknown key; did you mean 'samples'?");

@@ -82,7 +82,7 @@ struct ControllerSampling {
   /// of the simulation step.
   double rate_hz = 0.0;
   /// Sub-steps of the kernel per control period; 0: period / simulation step (the observer
-  /// integrated at the plant's step).
+  /// integrated at the plant's step), made even for Euler (see resolved_substeps).
   int substeps = 0;
   /// The kernel's sub-step method (integrator.hpp).
   Integrator integrator = Integrator::rk4;
@@ -92,9 +92,14 @@ struct ControllerSampling {
   std::int64_t period_steps(double step) const {
     return std::max<std::int64_t>(1, std::llround(1.0 / (rate_hz * step)));
   }
-  /// The kernel's sub-steps per period: `substeps`, or period_steps(step) when it is 0.
+  /// The kernel's sub-steps per period: `substeps`, or period_steps(step) when it is 0, plus
+  /// one if that is odd and the integrator is Euler (an odd number of Euler sub-steps ends
+  /// alternate periods on opposite sides of the observer's two-step chattering cycle, and
+  /// ANTSMC's tau then jumps every period; docs/kernel.md).
   int resolved_substeps(double step) const {
-    return substeps > 0 ? substeps : static_cast<int>(period_steps(step));
+    if (substeps > 0) return substeps;
+    const int n = static_cast<int>(period_steps(step));
+    return integrator == Integrator::euler && n % 2 == 1 ? n + 1 : n;
   }
 };
 

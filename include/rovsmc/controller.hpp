@@ -39,7 +39,7 @@ struct ControllerKernelParameters {
   double period = 0.01;  ///< T, the control period [s], > 0
   int substeps = 50;     ///< N, sub-steps per period, 1 ... 100000, with T / N <= T_f
   /// The sub-steps' method. RK4 is the robust default; explicit Euler costs a quarter per
-  /// sub-step and, with an even N and h <= 0.25 ms, tracks better (docs/kernel.md).
+  /// sub-step and wants an even N with h <= 0.25 ms (docs/kernel.md compares them).
   Integrator integrator = Integrator::rk4;
 };
 

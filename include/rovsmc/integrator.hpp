@@ -32,7 +32,7 @@ constexpr std::optional<Integrator> integrator_named(std::string_view text) {
 }
 
 /// The allowed names, for messages.
-inline constexpr const char* kIntegratorNames = "rk4 or euler";
+inline constexpr const char* kIntegratorNames = "rk4, euler";
 
 /// One explicit Euler step of dx/dt = f(t, x): x += h f(t, x). `rate` receives f(t, x).
 template <class State, class Rhs>

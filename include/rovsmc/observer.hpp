@@ -50,7 +50,8 @@ class Observer {
   /// @param eta_measured measured earth-fixed position
   /// @param cos_psi, sin_psi cosine and sine of the measured heading
   /// @param tau_obs body-frame force the observer assumes applied (B f_cmd) [N, N m]
-  /// (Inline: it runs in every RK4 stage of the simulation and of the kernel's sub-steps.)
+  /// (Inline: it runs in every RK4 stage of the simulation and in every evaluation of the
+  /// kernel's sub-steps.)
   void derivative(const ObserverState& state, const Vec4& eta_measured, double cos_psi,
                   double sin_psi, const Vec4& tau_obs, ObserverState& rate) const {
     const double c = cos_psi;

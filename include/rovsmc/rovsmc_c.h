@@ -6,7 +6,7 @@
  * allocation, no I/O); create and destroy allocate and free the handle.
  *
  *   rovsmc_controller_config config;
- *   rovsmc_controller_config_init(&config);          (ANTSMC, 100 Hz, 50 sub-steps)
+ *   rovsmc_controller_config_init(&config);          (ANTSMC, 100 Hz, 50 RK4 sub-steps)
  *   config.period = 0.02;
  *   rovsmc_controller* c = NULL;
  *   char message[256];
@@ -37,13 +37,15 @@ enum rovsmc_status {
 /** The kernel's configuration: one of the paper's presets (Table II) on the paper's nominal
  * model (Table I scaled by nominal_scale) and thrusters (Table I). */
 typedef struct rovsmc_controller_config {
-  const char* preset;     /**< "antsmc", "ntsmc" or "smc" */
-  double period;          /**< control period T [s], > 0 */
-  int substeps;           /**< sub-steps per period, 1..100000, with T / substeps <= 0.005 s */
-  const char* integrator; /**< sub-step method: "rk4" (default) or "euler" (docs/kernel.md) */
-  double nominal_scale;   /**< nominal model = nominal_scale x Table I (paper: 0.8), > 0 */
-  double boundary_layer;  /**< Delta of eq. (65) on every DOF; 0 switches with sgn(s) */
-  int saturate;           /**< non-zero: clamp commands to [-3.2, 1.6] N (Table I) */
+  const char* preset;    /**< "antsmc", "ntsmc" or "smc" */
+  double period;         /**< control period T [s], > 0 */
+  int substeps;          /**< sub-steps per period, 1..100000, with T / substeps <= 0.005 s */
+  double nominal_scale;  /**< nominal model = nominal_scale x Table I (paper: 0.8), > 0 */
+  double boundary_layer; /**< Delta of eq. (65) on every DOF; 0 switches with sgn(s) */
+  int saturate;          /**< non-zero: clamp commands to [-3.2, 1.6] N (Table I) */
+  /** The sub-steps' method: "rk4" or "euler" (docs/kernel.md). Last, so that the fields
+   * before it keep their offsets from before it was added. */
+  const char* integrator;
 } rovsmc_controller_config;
 
 /** One update's result (see ControllerKernelResult). */
@@ -61,8 +63,8 @@ typedef struct rovsmc_controller_result {
 /** Opaque handle. */
 typedef struct rovsmc_controller rovsmc_controller;
 
-/** The defaults: "antsmc", T = 0.01 s, 50 sub-steps, nominal_scale 0.8, no boundary layer,
- * saturation on. */
+/** The defaults: "antsmc", T = 0.01 s, 50 sub-steps, integrator "rk4", nominal_scale 0.8, no
+ * boundary layer, saturation on. */
 void rovsmc_controller_config_init(rovsmc_controller_config* config);
 
 /** Validates `config` and creates a controller reset to eta_hat = nu_hat = 0. On failure

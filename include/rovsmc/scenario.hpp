@@ -24,7 +24,7 @@ namespace rovsmc {
 struct NamedController {
   std::string name;  ///< [A-Za-z0-9_-]+ (it becomes part of file names)
   ControllerParameters parameters;
-  ControllerSampling sampling;  ///< `rate_hz`, `substeps`; continuous when absent
+  ControllerSampling sampling;  ///< `rate_hz`, `substeps`, `integrator`; continuous when absent
 };
 
 /// Everything one comparison needs. A Scenario returned by this module is always valid: every
