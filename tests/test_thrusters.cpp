@@ -2,7 +2,6 @@
 // Table I and the first-order propeller lag.
 #include <gtest/gtest.h>
 
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -56,19 +55,23 @@ TEST(Thrusters, PseudoInverseIsARightInverse) {
   EXPECT_LE((product - Mat4::Identity()).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST(Thrusters, PseudoInverseEqualsEigensMoorePenrose) {
+TEST(Thrusters, PseudoInverseSatisfiesThePenroseConditions) {
+  // The four Penrose conditions define the Moore-Penrose inverse X of B uniquely:
+  // B X B = B, X B X = X, (B X)^T = B X, (X B)^T = X B. (They replace a comparison with
+  // Eigen's CompleteOrthogonalDecomposition, whose instantiation alone took 140 s to compile
+  // under ASan.)
   for (const double angle : {30.0, 10.0, 60.0}) {
     ThrusterParameters p;
     p.angle_deg = angle;
     const Thrusters thrusters(p);
-    const Eigen::MatrixXd b = thrusters.allocation_matrix();
-    const Eigen::MatrixXd reference = b.completeOrthogonalDecomposition().pseudoInverse();
-    ASSERT_EQ(reference.rows(), 5);
-    ASSERT_EQ(reference.cols(), 4);
-    EXPECT_LE(
-        (Eigen::MatrixXd(thrusters.allocation_pseudoinverse()) - reference).cwiseAbs().maxCoeff(),
-        1e-12)
-        << "a = " << angle;
+    const Mat45& b = thrusters.allocation_matrix();
+    const Mat54& x = thrusters.allocation_pseudoinverse();
+    const Mat4 bx = b * x;
+    const Eigen::Matrix<double, kThrusters, kThrusters> xb = x * b;
+    EXPECT_LE((b * x * b - b).cwiseAbs().maxCoeff(), 1e-12) << "a = " << angle;
+    EXPECT_LE((x * b * x - x).cwiseAbs().maxCoeff(), 1e-12) << "a = " << angle;
+    EXPECT_LE((bx.transpose() - bx).cwiseAbs().maxCoeff(), 1e-12) << "a = " << angle;
+    EXPECT_LE((xb.transpose() - xb).cwiseAbs().maxCoeff(), 1e-12) << "a = " << angle;
   }
 }
 
