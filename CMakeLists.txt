@@ -5,7 +5,18 @@ project(rovsmc VERSION 0.1.0 LANGUAGES C CXX
 option(ROVSMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ROVSMC_BUILD_APPS "Build the rovsmc command-line tool" ON)
 option(ROVSMC_BUILD_EXAMPLES "Build the controller-kernel examples in examples/ (C and C++)" ON)
-option(ROVSMC_NATIVE "Tune for this machine's CPU (-march=native); off for portable packages" ON)
+# The instruction set. On x86-64 the default is x86-64-v3 (AVX2 + FMA: every Intel CPU since
+# Haswell, every AMD since Zen): one code path on every machine, so the same inputs give the same
+# bits on an AVX2 EPYC and an AVX-512 Xeon (docs/reliability.md, "Across machines"). "native"
+# tunes for the build machine (measured bit-identical to x86-64-v3 on znver3 and skylake-avx512,
+# but not guaranteed elsewhere); an empty value keeps the compiler's default (preset portable).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(_rovsmc_default_arch "x86-64-v3")
+else()
+  set(_rovsmc_default_arch "")
+endif()
+set(ROVSMC_ARCH "${_rovsmc_default_arch}" CACHE STRING
+  "Instruction set (-march=VALUE): x86-64-v3 (default on x86-64), native, or empty for the compiler default")
 option(ROVSMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ROVSMC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang++ only)" OFF)
 set(ROVSMC_SANITIZE "" CACHE STRING
@@ -66,12 +77,19 @@ target_compile_options(rovsmc_build_options INTERFACE
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   $<$<BOOL:${ROVSMC_WARNINGS_AS_ERRORS}>:-Werror>)
 target_link_libraries(rovsmc PRIVATE $<BUILD_INTERFACE:rovsmc_build_options>)
-# -march=native changes the alignment Eigen requires of fixed-size types (AVX: 32 bytes), which
-# is part of the ABI of every function taking a Vec4. So it is a PUBLIC option: code that
-# links rovsmc, in this tree or through find_package, is compiled for the same instruction set.
-if(ROVSMC_NATIVE)
-  target_compile_options(rovsmc PUBLIC -march=native)
+# -march changes the alignment Eigen requires of fixed-size types (AVX: 32 bytes), which is part
+# of the ABI of every function taking a Vec4. So it is a PUBLIC option: code that links rovsmc,
+# in this tree or through find_package, is compiled for the same instruction set.
+if(ROVSMC_ARCH)
+  target_compile_options(rovsmc PUBLIC -march=${ROVSMC_ARCH})
 endif()
+# No floating-point contraction: a*b+c is two roundings on every CPU and with every compiler,
+# never a fused multiply-add where the target happens to have FMA. With it the last bits of
+# every result depend on the instruction set (docs/reliability.md, "Across machines"), and a
+# test or golden file that expects exact bits would hold on one CPU and fail on the next. PUBLIC,
+# so the tests, the CLI and a find_package consumer compute their expected values the same way.
+target_compile_options(rovsmc PUBLIC $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>
+  $<$<COMPILE_LANG_AND_ID:C,GNU,Clang>:-ffp-contract=off>)
 # Sanitizers are PUBLIC for the same reason: the runtime must be linked by whatever links a
 # sanitized rovsmc (the CLI, the tests, a find_package consumer). Any error stops the program
 # (-fno-sanitize-recover=all), so a test cannot pass over a finding.

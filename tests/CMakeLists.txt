@@ -26,7 +26,8 @@ add_executable(rovsmc_unit_tests
 )
 target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
 # GCC 12 reports Eigen's AVX-512 reductions (maxCoeff) as reading uninitialized lanes, a false
-# positive that -march=native exposes in these tests' Eigen expressions on AVX-512 machines.
+# positive that -march=native exposes in these tests' Eigen expressions on AVX-512 machines
+# (ROVSMC_ARCH=native).
 # The library and the CLI build clean without this.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(rovsmc_unit_tests PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
@@ -46,22 +47,16 @@ set_tests_properties(paper_claims PROPERTIES LABELS claims)
 if(ROVSMC_BUILD_APPS)
   add_executable(rovsmc_cli_tests test_cli.cpp test_reliability_cli.cpp test_golden.cpp)
   target_link_libraries(rovsmc_cli_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
-  # What the golden files' last bits depend on (tests/golden/BUILD): compiler, build type,
-  # sanitizers and the instruction set -march=native resolves to on this machine.
-  set(_golden_isa "generic")
-  if(ROVSMC_NATIVE)
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -E -v -x c++ /dev/null
-      OUTPUT_QUIET ERROR_VARIABLE _native_flags RESULT_VARIABLE _native_status)
-    string(REGEX MATCHALL "-march=[^ ']+" _native_march "${_native_flags}")
-    list(REMOVE_ITEM _native_march "-march=native")
-    list(GET _native_march 0 _native_march)
-    string(REGEX MATCHALL " -m[^ ]+" _native_features "${_native_flags}")
-    string(MD5 _native_hash "${_native_features}")
-    string(SUBSTRING "${_native_hash}" 0 12 _native_hash)
-    set(_golden_isa "native(${_native_march} ${_native_hash})")
+  # What the golden files' last bits depend on (tests/golden/BUILD): the compiler (family and
+  # major version) and the instruction set. Not the build type nor sanitizers: with FP contraction
+  # off, -O1 + ASan/UBSan and -O3 give the same bits (docs/reliability.md, "Across machines").
+  string(REGEX MATCH "^[0-9]+" _compiler_major "${CMAKE_CXX_COMPILER_VERSION}")
+  set(_golden_arch "${ROVSMC_ARCH}")
+  if(NOT _golden_arch)
+    set(_golden_arch "default")
   endif()
   set(ROVSMC_BUILD_SIGNATURE
-    "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${_golden_isa} sanitize=${ROVSMC_SANITIZE}")
+    "${CMAKE_CXX_COMPILER_ID} ${_compiler_major} -march=${_golden_arch} -ffp-contract=off")
   target_compile_definitions(rovsmc_cli_tests PRIVATE
     ROVSMC_CLI="$<TARGET_FILE:rovsmc_cli>"
     ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,1 +1,1 @@
-GNU 12.2.0 Release native(-march=skylake-avx512 1cd709340dd3) sanitize=
+GNU 12 -march=x86-64-v3 -ffp-contract=off
