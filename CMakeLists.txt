@@ -105,7 +105,8 @@ endif()
 # Command-line tool
 if(ROVSMC_BUILD_APPS)
   find_package(CLI11 REQUIRED)
-  add_executable(rovsmc_cli app/main.cpp app/commands.cpp app/figures.cpp app/interrupt.cpp
+  add_executable(rovsmc_cli app/main.cpp app/commands.cpp app/interrupt.cpp app/launcher.cpp
+    app/progress.cpp
     app/study_command.cpp)
   set_target_properties(rovsmc_cli PROPERTIES OUTPUT_NAME rovsmc)
   find_package(Threads REQUIRED)

@@ -8,8 +8,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "figures.hpp"
 #include "interrupt.hpp"
+#include "launcher.hpp"
+#include "progress.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/metrics_json.hpp"
 #include "rovsmc/output_file.hpp"
@@ -62,35 +63,19 @@ std::vector<const NamedController*> select(const Scenario& scenario,
 // Forwards log rows to the CSV and, on a terminal, shows which run is going and how far.
 class ProgressLog final : public LogSink {
  public:
-  ProgressLog(CsvLog& csv, std::string label, double duration, bool show)
-      : csv_(csv), label_(std::move(label)), duration_(duration), show_(show) {}
+  ProgressLog(CsvLog& csv, const std::string& label, double duration, bool show)
+      : csv_(csv), progress_(label, duration, "s", show) {}
   void write(const LogRow& row) override {
     csv_.write(row);
-    if (!show_) return;
-    const int percent = static_cast<int>(100.0 * row.t / duration_);
-    if (percent != last_percent_) {
-      last_percent_ = percent;
-      std::fprintf(stderr, "\r%s %3d%%  t = %.1f / %.1f s", label_.c_str(), percent, row.t,
-                   duration_);
-      std::fflush(stderr);
-    }
+    progress_.update(row.t);
   }
   bool stop_requested() const override { return interrupted(); }
-  void done() const {
-    if (show_) std::fprintf(stderr, "\r\033[K");
-  }
+  void done() { progress_.clear(); }
 
  private:
   CsvLog& csv_;
-  std::string label_;
-  double duration_;
-  bool show_;
-  int last_percent_ = -1;
+  Progress progress_;
 };
-
-bool stderr_is_terminal() {
-  return ::isatty(STDERR_FILENO) == 1;
-}
 
 // Simulates one controller, streaming its CSV to `csv_path`. On a numerical failure or an
 // interruption the rows so far are kept as NAME.partial.csv and the reason is reported.
@@ -166,7 +151,7 @@ int figures(const std::string& dir, bool figures_only, bool quiet) {
   // The script reports its own errors; its status 2 is bad input (a missing or malformed
   // file, or numpy/matplotlib missing), anything else an output failure.
   std::string why;
-  const int status = run_plot_script(args, why);
+  const int status = run_python(plot_script(), args, why);
   if (status == 0) return kExitOk;
   if (!why.empty()) {
     error("cannot draw the figures: " + why +

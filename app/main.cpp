@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "rovsmc/scenario.hpp"
 #include "study_command.hpp"
 
 namespace {
@@ -20,6 +21,25 @@ void add_scenario_options(CLI::App& command, rovsmc::cli::ScenarioSource& source
                      "Override one scenario key, KEY.PATH=VALUE (repeatable), for example "
                      "--set controllers.ntsmc.law.alpha=7/5");
   add_force_option(command, source);
+}
+
+// `rovsmc fly`: CLI11 would only say that a subcommand is required. Name the word, suggest the
+// closest command and list them all.
+bool refuse_unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-' || argv[1][0] == '\0') return false;
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const CLI::App* command : app.get_subcommands({})) {
+    if (command->get_name() == word) return false;
+    names.push_back(command->get_name());
+  }
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  std::string hint = rovsmc::did_you_mean(word, names);
+  if (hint.rfind("; allowed:", 0) == 0) hint.clear();  // no close match: the list says it
+  std::cerr << "rovsmc: error: '" << word << "' is not a rovsmc command" << hint
+            << "\ncommands: " << list << " (rovsmc --help, rovsmc COMMAND --help)\n";
+  return true;
 }
 
 }  // namespace
@@ -97,6 +117,7 @@ int main(int argc, char** argv) {
   merge_cmd->add_flag("--no-plots", merge.no_plots, "Do not draw DIR/figures");
   merge_cmd->add_flag("--quiet,-q", merge.quiet, "Print nothing on success");
 
+  if (refuse_unknown_command(app, argc, argv)) return kExitBadInput;
   try {
     app.parse(argc, argv);
     if (*study_cmd && !*merge_cmd && study.file.empty()) {

@@ -1,6 +1,5 @@
 #include "study_command.hpp"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -21,8 +20,9 @@
 #endif
 
 #include "commands.hpp"
-#include "figures.hpp"
 #include "interrupt.hpp"
+#include "launcher.hpp"
+#include "progress.hpp"
 #include "rovsmc/output_file.hpp"
 #include "rovsmc/study.hpp"
 
@@ -55,71 +55,14 @@ bool make_directory(const fs::path& dir) {
   return !ec;
 }
 
-std::string duration_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--";
-  const auto s = static_cast<long long>(seconds + 0.5);
-  char buffer[32];
-  if (s >= 3600) {
-    std::snprintf(buffer, sizeof buffer, "%lldh%02lldm", s / 3600, s / 60 % 60);
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%lldm%02llds", s / 60, s % 60);
-  }
-  return buffer;
-}
-
-// "[#####-----] 120/3000 runs  3.4 runs/s  left 14m07s" on stderr, redrawn in place.
-void draw_progress(long long done, long long total, double elapsed) {
-  constexpr int kWidth = 30;
-  const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-  const int filled = static_cast<int>(fraction * kWidth);
-  std::string bar(static_cast<std::size_t>(filled), '#');
-  bar.append(static_cast<std::size_t>(kWidth - filled), '-');
-  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-  const double left = rate > 0 ? static_cast<double>(total - done) / rate : -1.0;
-  std::fprintf(stderr, "\r[%s] %lld/%lld runs  %.1f runs/s  left %s\033[K", bar.c_str(), done,
-               total, rate, duration_text(left).c_str());
-  std::fflush(stderr);
-}
-
-// The study plot script: $ROVSMC_STUDY_PLOT_SCRIPT, else installed next to the executable
-// (../share/rovsmc), else the source tree this binary was built from.
-std::string find_study_plot_script() {
-  if (const char* env = std::getenv("ROVSMC_STUDY_PLOT_SCRIPT"); env != nullptr && *env != 0) {
-    return env;
-  }
-  std::vector<fs::path> candidates;
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec)
-    candidates.push_back(self.parent_path() / ".." / "share" / "rovsmc" / "rovsmc_study_plot.py");
-  candidates.emplace_back(ROVSMC_SOURCE_STUDY_PLOT_SCRIPT);
-  for (const fs::path& c : candidates) {
-    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c).string();
-  }
-  return {};
-}
-
 // Draws DIR/figures/*.png. Not fatal: a study's numbers stand without its figures.
 void plot(const std::string& dir, bool quiet) {
-  const std::string script = find_study_plot_script();
-  if (script.empty()) {
-    warning("figures skipped: cannot find rovsmc_study_plot.py (set ROVSMC_STUDY_PLOT_SCRIPT)");
-    return;
-  }
-  std::vector<std::string> args{find_python(), script, dir};
+  std::vector<std::string> args{dir};
   if (quiet) args.emplace_back("--quiet");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    warning("figures skipped: " + args[0] + " " + script +
-            " failed (it needs numpy and matplotlib: scripts/install-deps); runs.csv and the "
+  std::string why;
+  if (run_python(study_plot_script(), args, why) != 0) {
+    warning("figures skipped: " + (why.empty() ? std::string("rovsmc_study_plot.py failed") : why) +
+            " (it needs numpy and matplotlib: scripts/install-deps); runs.csv and the "
             "summaries are complete");
   }
 }
@@ -282,26 +225,19 @@ int study_command(const StudyOptions& options) {
       runs_done.fetch_add(controllers);
     }
   };
-  const bool progress = !options.quiet && rank == 0 && ::isatty(STDERR_FILENO) == 1;
   const long long my_total = static_cast<long long>(owned.size()) * controllers;
-  const auto start = std::chrono::steady_clock::now();
+  Progress progress("", static_cast<double>(my_total), "runs",
+                    !options.quiet && rank == 0 && stderr_is_terminal(), true);
   {
     std::vector<std::jthread> pool;
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    if (progress) {
-      while (runs_done.load() < my_total && !interrupted()) {
-        draw_progress(
-            runs_done.load(), my_total,
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        std::this_thread::sleep_for(std::chrono::milliseconds(250));
-      }
+    while (progress.shown() && runs_done.load() < my_total && !interrupted()) {
+      progress.update(static_cast<double>(runs_done.load()), true);
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
   }
-  if (progress) {
-    draw_progress(runs_done.load(), my_total,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    std::fprintf(stderr, "\n");
-  }
+  progress.update(static_cast<double>(runs_done.load()), true);
+  progress.finish();
   bool stopped = interrupted();
   std::string body;
   for (std::size_t j = 0; j < owned.size(); ++j) {

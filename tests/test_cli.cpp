@@ -213,7 +213,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "",
                  "run --set nominal_scale=1e308 --set controllers.antsmc.rate_hz=100",
                  {"--set nominal_scale=1e308", "nominal_scale", "infinite"}},
-        BadInput{"no_subcommand", "", "", {"subcommand"}}),
+        BadInput{"no_subcommand", "", "", {"subcommand"}},
+        BadInput{"unknown_command",
+                 "",
+                 "fly",
+                 {"'fly' is not a rovsmc command", "commands: run, paper, plot, scenario, check"}},
+        BadInput{"mistyped_command", "", "rnu", {"'rnu' is not", "did you mean 'run'?"}},
+        BadInput{"mistyped_command_study", "", "stduy", {"did you mean 'study'?"}}),
     [](const auto& test_info) { return test_info.param.name; });
 
 TEST(Cli, NumericalFailureExitsThreeWithPartialCsv) {
@@ -228,6 +234,28 @@ TEST(Cli, NumericalFailureExitsThreeWithPartialCsv) {
   EXPECT_EQ(listing(dir), (std::vector<std::string>{"metrics.json", "smc.partial.csv"}));
   EXPECT_NE(read(dir / "metrics.json").find("\"diverged\""), std::string::npos);
   EXPECT_EQ(lines(read(dir / "smc.partial.csv"))[0], kHeader);
+}
+
+// An empty scenario file is almost always a mistake (a truncated copy, a wrong path): it is
+// refused, not taken for "all defaults", and the message says how to run the paper's.
+TEST(Cli, EmptyScenarioFileIsRefused) {
+  const fs::path dir = fresh_dir("empty_scenario");
+  for (const std::string& text : {std::string(), std::string("  \n\n\t\n")}) {
+    const fs::path file = write_file(dir, "empty.yaml", text);
+    for (const std::string command : {"run", "check", "scenario"}) {
+      const std::string arguments = std::string(command) == "check"
+                                        ? "check " + file.string()
+                                        : command + " --scenario " + file.string();
+      const Result r =
+          rovsmc(arguments + (std::string(command) == "run" ? " --out " + (dir / "out").string()
+                                                            : std::string()));
+      EXPECT_EQ(r.status, 2) << arguments << ": " << r.output;
+      EXPECT_NE(r.output.find(file.string() + ": the scenario file is empty"), std::string::npos)
+          << r.output;
+      EXPECT_NE(r.output.find("omit --scenario"), std::string::npos) << r.output;
+    }
+    EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
+  }
 }
 
 TEST(Cli, HelpAndVersionExitZero) {

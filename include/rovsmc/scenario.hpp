@@ -84,7 +84,8 @@ std::string_view default_scenario_yaml();
 
 /// Reads and parses the scenario file at `path`, then applies `overrides` in order (each
 /// `KEY.PATH=VALUE`, VALUE a YAML flow value). A file over kMaxScenarioBytes is refused
-/// unread, and a run beyond `limits` is refused like any other bad value. Throws ScenarioError.
+/// unread, an empty (whitespace-only) file is refused, and a run beyond `limits` is refused like
+/// any other bad value. Throws ScenarioError.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
                        const WorkLimits& limits = {});
 

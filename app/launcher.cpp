@@ -1,4 +1,4 @@
-#include "figures.hpp"
+#include "launcher.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,15 +18,21 @@ std::string executable_dir() {
 }
 }  // namespace
 
-std::string find_plot_script() {
-  if (const char* env = std::getenv("ROVSMC_PLOT_SCRIPT"); env != nullptr && *env != '\0') {
-    return env;
-  }
+PythonScript plot_script() {
+  return {"rovsmc_plot.py", "ROVSMC_PLOT_SCRIPT", ROVSMC_SOURCE_PLOT_SCRIPT};
+}
+
+PythonScript study_plot_script() {
+  return {"rovsmc_study_plot.py", "ROVSMC_STUDY_PLOT_SCRIPT", ROVSMC_SOURCE_STUDY_PLOT_SCRIPT};
+}
+
+std::string find_script(const PythonScript& script) {
+  if (const char* env = std::getenv(script.env); env != nullptr && *env != '\0') return env;
   std::vector<fs::path> candidates;
   if (const std::string dir = executable_dir(); !dir.empty()) {
-    candidates.push_back(fs::path(dir) / ".." / "share" / "rovsmc" / "rovsmc_plot.py");
+    candidates.push_back(fs::path(dir) / ".." / "share" / "rovsmc" / script.file_name);
   }
-  candidates.emplace_back(ROVSMC_SOURCE_PLOT_SCRIPT);
+  candidates.emplace_back(script.source_path);
   for (const fs::path& candidate : candidates) {
     std::error_code ec;
     if (fs::is_regular_file(candidate, ec)) return fs::weakly_canonical(candidate).string();
@@ -41,14 +47,15 @@ std::string find_python() {
   return "python3";
 }
 
-int run_plot_script(const std::vector<std::string>& args, std::string& error) {
-  const std::string script = find_plot_script();
-  if (script.empty()) {
-    error = "cannot find the figure script rovsmc_plot.py (set ROVSMC_PLOT_SCRIPT)";
+int run_python(const PythonScript& script, const std::vector<std::string>& args,
+               std::string& error) {
+  const std::string path = find_script(script);
+  if (path.empty()) {
+    error = std::string("cannot find ") + script.file_name + " (set " + script.env + ")";
     return 127;
   }
   const std::string python = find_python();
-  std::vector<std::string> argv_strings{python, script};
+  std::vector<std::string> argv_strings{python, path};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& s : argv_strings) argv.push_back(s.data());
@@ -65,15 +72,16 @@ int run_plot_script(const std::vector<std::string>& args, std::string& error) {
   }
   int status = 0;
   if (::waitpid(pid, &status, 0) < 0) {
-    error = "lost the figure script's process";
+    error = std::string("lost the process of ") + script.file_name;
     return 127;
   }
   if (WIFEXITED(status)) {
     const int code = WEXITSTATUS(status);
-    if (code == 127) error = "cannot run " + python + " " + script;
+    if (code == 127) error = "cannot run " + python + " " + path;
     return code;
   }
-  error = "the figure script was killed by signal " + std::to_string(WTERMSIG(status));
+  error =
+      std::string(script.file_name) + " was killed by signal " + std::to_string(WTERMSIG(status));
   return 128 + WTERMSIG(status);
 }
 
