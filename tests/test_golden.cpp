@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -78,11 +79,9 @@ struct Tokens {
 };
 
 bool starts_number(const std::string& s, std::size_t i) {
-  const auto digit = [&](std::size_t k) {
-    return k < s.size() && s[k] >= '0' && s[k] <= '9';
-  };
-  if (digit(i)) return i == 0 || !(std::isalpha(static_cast<unsigned char>(s[i - 1])) ||
-                                   s[i - 1] == '_');
+  const auto digit = [&](std::size_t k) { return k < s.size() && s[k] >= '0' && s[k] <= '9'; };
+  if (digit(i))
+    return i == 0 || !(std::isalpha(static_cast<unsigned char>(s[i - 1])) || s[i - 1] == '_');
   return s[i] == '-' && digit(i + 1);
 }
 
@@ -121,9 +120,13 @@ std::string compare_within_tolerance(const std::string& golden, const std::strin
     const double x = a.number[i], y = b.number[i];
     const double bound =
         tolerance * (columns > 0 ? scale[i % columns] : std::max(std::abs(x), std::abs(y)));
-    if (!(std::abs(x - y) <= bound))
-      return "number " + std::to_string(i) + ": golden " + std::to_string(x) + ", now " +
-             std::to_string(y) + " (allowed difference " + std::to_string(bound) + ")";
+    if (!(std::abs(x - y) <= bound)) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "number %zu: golden %.17g, now %.17g (allowed difference %.3g)", i, x, y,
+                    bound);
+      return text;
+    }
   }
   return "";
 }
@@ -163,8 +166,8 @@ TEST(Golden, ShortPaperRunMatchesTheCheckedInFiles) {
     }
     const bool csv = f.ends_with(".csv");
     const std::size_t columns =
-        csv ? static_cast<std::size_t>(std::count(golden.begin(),
-                                                  golden.begin() + golden.find('\n'), ',')) +
+        csv ? static_cast<std::size_t>(
+                  std::count(golden.begin(), golden.begin() + golden.find('\n'), ',')) +
                   1
             : 0;
     // A CSV's header has no numbers in it (t, x, ..., u5): the columns are counted on it.
