@@ -141,6 +141,9 @@ install(TARGETS rovsmc EXPORT rovsmcTargets
 install(DIRECTORY include/rovsmc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES scenarios/paper.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc/scenarios)
 install(PROGRAMS python/rovsmc_plot.py python/rovsmc_study_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc)
+# The modules the two scripts import from their own directory.
+install(FILES python/rovsmc_data.py python/rovsmc_figures.py python/rovsmc_report.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc)
 install(EXPORT rovsmcTargets NAMESPACE rovsmc:: FILE rovsmcTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rovsmc)
 configure_package_config_file(cmake/rovsmcConfig.cmake.in

@@ -1,0 +1,361 @@
+"""Reading what `rovsmc paper` and `rovsmc study` write, and writing files atomically.
+
+The one loader of the Python helpers: rovsmc_plot.py (figures and report of `rovsmc paper`)
+and rovsmc_study_plot.py (figures of `rovsmc study`). CSV columns are read by their header
+names and metrics by their keys in the JSON, never by position. Errors are InputError (bad
+input, exit 2) or OutputError (cannot write, exit 1), one line naming the file (and line).
+
+Only the standard library and numpy (passed in, so that a missing numpy is reported by the
+caller) are used.
+"""
+
+import csv
+import json
+import math
+import os
+import re
+import tempfile
+import warnings
+
+EXIT_OK, EXIT_OUTPUT, EXIT_INPUT = 0, 1, 2
+
+CONTROLLERS = ["antsmc", "ntsmc", "smc"]
+BL_RUNS = [c + "_bl" for c in CONTROLLERS]
+RUNS = CONTROLLERS + BL_RUNS
+NAME = {"antsmc": "ANTSMC", "ntsmc": "NTSMC", "smc": "SMC"}   # the paper's names
+
+DOF = ["x", "y", "z", "psi"]      # position eta, earth-fixed [m, m, m, rad]
+NU = ["u", "v", "w", "r"]         # velocity nu, body-fixed [m/s, m/s, m/s, rad/s]
+THRUSTERS = ["u1", "u2", "u3", "u4", "u5"]
+
+# The columns of a run's CSV (top-level README) that the figures and the report read, by name.
+# A file may have more (the sensor's readings x_meas..., tau_*, s_*) and in any order.
+COLUMNS = (["t"] + DOF + NU + [d + "_hat" for d in DOF] + [v + "_hat" for v in NU]
+           + [d + "_d" for d in DOF] + THRUSTERS + ["K_" + d for d in DOF]
+           + ["gamma2_" + d for d in DOF])
+
+
+class InputError(Exception):
+    pass
+
+
+class OutputError(Exception):
+    pass
+
+
+def fmt(v):
+    """The one number format of report.md and the figures' labels: 4 significant digits,
+    null as an em dash."""
+    if v is None:
+        return "—"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)) or hasattr(v, "__float__"):
+        v = float(v)
+        if math.isinf(v):
+            return "∞" if v > 0 else "−∞"
+        return f"{v:.4g}"
+    return str(v)
+
+
+def is_number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _read_text(path, hint):
+    try:
+        with open(path, "r", encoding="utf-8") as f:
+            return f.read()
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file ({hint})")
+    except OSError as e:
+        raise InputError(f"{path}: cannot read: {e.strerror}")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not UTF-8 text")
+
+
+def read_json(path, hint):
+    """The top-level object of a JSON file."""
+    text = _read_text(path, hint)
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}")
+    if not isinstance(data, dict):
+        raise InputError(f"{path}: malformed: the top level is not an object")
+    return data
+
+
+# ---------------------------------------------------------------------------------------------
+# rovsmc paper: metrics.json and data/<run>.csv
+
+PAPER_HINT = "run `rovsmc paper --out DIR` first"
+
+
+def axis_metric(value):
+    """True for a per-DOF or per-thruster metric: an object of numbers (or nulls)."""
+    return (isinstance(value, dict) and bool(value)
+            and all(v is None or is_number(v) for v in value.values()))
+
+
+class Metrics:
+    """DIR/metrics.json of `rovsmc paper`; every run in RUNS must have status ok."""
+
+    def __init__(self, path, runs=RUNS):
+        self.path = path
+        self.data = read_json(path, PAPER_HINT)
+        self.duration = self.number("settings", "duration")
+        self.step = self.number("settings", "step")
+        self.log_interval = self.number("settings", "log_interval")
+        self.settling = self.number("settings", "settling_time")
+        self.band = self.number("settings", "convergence_band")
+        self.observer_band = self.number("settings", "observer_convergence_band")
+        if not (self.duration > 0 and self.log_interval > 0 and 0 <= self.settling < self.duration):
+            raise InputError(f"{path}: settings: inconsistent duration/log_interval/settling_time")
+        self.settings = self.get("settings")
+        for run in runs:
+            self.run_checks(run)
+
+    def get(self, *keys):
+        v = self.data
+        for i, k in enumerate(keys):
+            if not isinstance(v, dict) or k not in v:
+                raise InputError(f"{self.path}: malformed: missing key {'.'.join(keys[:i + 1])}")
+            v = v[k]
+        return v
+
+    def number(self, *keys, nullable=False):
+        v = self.get(*keys)
+        if v is None and nullable:
+            return None
+        if not is_number(v):
+            raise InputError(f"{self.path}: malformed: {'.'.join(keys)} is "
+                             f"{json.dumps(v)}, expected a finite number"
+                             + (" or null" if nullable else ""))
+        return float(v)
+
+    def run_checks(self, run):
+        """A run must be complete; every metric it has is a number or null, or an object of
+        numbers or nulls (per DOF or per thruster), whatever its name."""
+        c = self.get("controllers", run)
+        if not isinstance(c, dict):
+            raise InputError(f"{self.path}: malformed: controllers.{run} is not an object")
+        status = self.get("controllers", run, "status")
+        if status != "ok":
+            raise InputError(f"{self.path}: controllers.{run}.status is {json.dumps(status)}: "
+                             f"the run did not complete, nothing to plot")
+        self.number("controllers", run, "simulated_time")
+        for key, value in c.items():
+            if key in ("status", "sampling", "fault"):
+                continue   # how the run went and how its controller ran, not numbers
+            if isinstance(value, dict):
+                for sub in value:
+                    self.number("controllers", run, key, sub, nullable=True)
+            else:
+                self.number("controllers", run, key, nullable=True)
+
+    def c(self, run, key, sub=None):
+        """Metric `key` of `run` by name (and `sub`, a DOF or thruster name); a missing one is
+        malformed input."""
+        return self.get("controllers", run, key) if sub is None else \
+            self.number("controllers", run, key, sub, nullable=True)
+
+    def metric_names(self, run):
+        """(per-axis metric names, scalar metric names) of a run, in metrics.json's order."""
+        c = self.data["controllers"][run]
+        axes = [k for k, v in c.items() if k not in ("sampling", "fault") and axis_metric(v)]
+        scalars = [k for k, v in c.items() if not isinstance(v, dict)]
+        return axes, scalars
+
+    def boundary_layer(self):
+        for keys in (("boundary_layer",), ("settings", "boundary_layer")):
+            v = self.data
+            for k in keys:
+                v = v.get(k) if isinstance(v, dict) else None
+            if is_number(v):
+                return float(v)
+        return None
+
+
+def _loadtxt_message(path, msg, header):
+    """numpy.loadtxt's error as 'FILE:LINE: ...' (its conversion errors count data rows from
+    0 and columns from 1; its column-count errors count rows from 1)."""
+    m = re.search(r"could not convert string (.*) to float64 at row (\d+), column (\d+)", msg)
+    if m:
+        line, col = int(m.group(2)) + 2, int(m.group(3))
+        name = header[col - 1] if 1 <= col <= len(header) else f"#{col}"
+        return f"{path}:{line}: malformed: column '{name}' is {m.group(1)}, not a number"
+    m = re.search(r"the number of columns changed from (\d+) to (\d+) at row (\d+)", msg)
+    if m:
+        before, after, row = int(m.group(1)), int(m.group(2)), int(m.group(3))
+        if before != len(header):   # the first data row was the odd one
+            return f"{path}:2: malformed: {before} columns, expected {len(header)}"
+        return f"{path}:{row + 1}: malformed: {after} columns, expected {len(header)}"
+    return f"{path}: malformed data: {msg.split('; use `usecols`')[0].strip()}"
+
+
+def _header(f, path):
+    try:
+        header = f.readline().rstrip("\r\n").split(",")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not UTF-8 text")
+    seen = set()
+    for i, name in enumerate(header):
+        if name in seen:
+            raise InputError(f"{path}:1: malformed header: column {i + 1} '{name}' repeats an "
+                             "earlier column")
+        seen.add(name)
+    missing = [c for c in COLUMNS if c not in seen]
+    if missing:
+        more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+        raise InputError(f"{path}:1: malformed header: no column '{missing[0]}'{more}; the "
+                         "rovsmc CSV (top-level README) has t, x..psi, u..r, x_hat.., u_hat.., "
+                         "x_d.., u1..u5, K_*, gamma2_*")
+    return header
+
+
+class Run:
+    """One run's CSV; run['x_hat'] is a column by its header name."""
+
+    def __init__(self, path, np, metrics):
+        self.path = path
+        try:
+            f = open(path, "r", encoding="utf-8")
+        except FileNotFoundError:
+            raise InputError(f"{path}: no such file ({PAPER_HINT})")
+        except OSError as e:
+            raise InputError(f"{path}: cannot read: {e.strerror}")
+        with f:
+            header = _header(f, path)
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    a = np.loadtxt(f, delimiter=",", dtype=np.float64, ndmin=2)
+            except UnicodeDecodeError:
+                raise InputError(f"{path}: not UTF-8 text")
+            except ValueError as e:
+                raise InputError(_loadtxt_message(path, str(e), header))
+        if a.shape[0] == 0:
+            raise InputError(f"{path}: malformed: no data rows after the header")
+        if a.shape[1] != len(header):
+            raise InputError(f"{path}:2: malformed: {a.shape[1]} columns, expected "
+                             f"{len(header)}")
+        if a.shape[0] < 2:
+            raise InputError(f"{path}: malformed: one data row, need at least 2")
+        self.col = {h: i for i, h in enumerate(header)}
+        used = [self.col[c] for c in COLUMNS]
+        bad = ~np.isfinite(a[:, used])
+        if bad.any():
+            r, k = np.argwhere(bad)[0]
+            raise InputError(f"{path}:{r + 2}: malformed: column '{COLUMNS[k]}' is not finite")
+        t = a[:, self.col["t"]]
+        if t[0] != 0.0 or not (np.diff(t) > 0).all():
+            raise InputError(f"{path}: malformed: t must start at 0 and increase")
+        tolerance = 1e-9 * max(1.0, metrics.duration) + 0.5 * metrics.log_interval
+        if abs(t[-1] - metrics.duration) > tolerance:
+            raise InputError(f"{path}: ends at t = {fmt(t[-1])} s but {metrics.path} says "
+                             f"duration = {fmt(metrics.duration)} s (stale or partial file?)")
+        self.a = a
+        self.t = t
+
+    def __getitem__(self, name):
+        return self.a[:, self.col[name]]
+
+
+def load_paper(dirpath, np):
+    """(Metrics, {run: Run}) of a `rovsmc paper` output directory."""
+    metrics = Metrics(os.path.join(dirpath, "metrics.json"))
+    runs = {run: Run(os.path.join(dirpath, "data", run + ".csv"), np, metrics) for run in RUNS}
+    return metrics, runs
+
+
+# ---------------------------------------------------------------------------------------------
+# rovsmc study: runs.csv and summary.json
+
+STUDY_HINT = "run `rovsmc study FILE --out DIR` first"
+
+
+def load_study(dirpath):
+    """(rows of runs.csv as dicts keyed by the header's names, summary.json) of a study."""
+    path = os.path.join(dirpath, "runs.csv")
+    text = _read_text(path, STUDY_HINT)
+    reader = csv.DictReader(text.splitlines())
+    if not reader.fieldnames or "controller" not in reader.fieldnames \
+            or "status" not in reader.fieldnames:
+        raise InputError(f"{path}:1: malformed header: needs the columns 'controller' and "
+                         "'status'")
+    rows = []
+    for line, row in enumerate(reader, start=2):
+        if None in row or any(v is None for v in row.values()):
+            raise InputError(f"{path}:{line}: malformed: {len(row)} columns, expected "
+                             f"{len(reader.fieldnames)}")
+        row[""] = line   # the line, for messages
+        rows.append(row)
+    summary = read_json(os.path.join(dirpath, "summary.json"), STUDY_HINT)
+    for key in ("study", "samples", "controllers"):
+        if key not in summary:
+            raise InputError(f"{os.path.join(dirpath, 'summary.json')}: malformed: missing key "
+                             f"{key}")
+    return path, rows, summary
+
+
+def study_number(path, row, column):
+    """A number of a runs.csv row by column name."""
+    if column not in row:
+        raise InputError(f"{path}:1: malformed header: no column '{column}'")
+    try:
+        return float(row[column])
+    except ValueError:
+        raise InputError(f"{path}:{row['']}: malformed: column '{column}' is "
+                         f"{row[column]!r}, not a number")
+
+
+# ---------------------------------------------------------------------------------------------
+# Output
+
+def _mode():
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def atomic_write(path, writer):
+    """writer(tmp_path) writes the content; it is renamed to path when complete."""
+    directory = os.path.dirname(path) or "."
+    try:
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(path) + ".",
+                                   suffix=".tmp")
+        os.close(fd)
+    except OSError as e:
+        raise OutputError(f"{path}: cannot write: {e.strerror}")
+    try:
+        writer(tmp)
+        os.chmod(tmp, _mode())
+        os.replace(tmp, path)
+    except OSError as e:
+        remove(tmp)
+        raise OutputError(f"{path}: cannot write: {e.strerror}")
+    except BaseException:
+        remove(tmp)
+        raise
+
+
+def write_text(path, text):
+    def write(p):
+        with open(p, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+    atomic_write(path, write)
+
+
+def remove(path):
+    try:
+        os.remove(path)
+    except OSError:
+        pass
+
+
+def make_dir(path):
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"{path}: cannot create directory: {e.strerror}")

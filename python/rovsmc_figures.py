@@ -1,0 +1,504 @@
+"""Figs. 3-19 of Wang, Gu, Gao, Zhu from the output of `rovsmc paper` (see rovsmc_plot.py).
+
+Plotter(np, plt, mpl, DIR, metrics, runs, quiet).all() writes DIR/figures/figNN.png and .svg,
+NN = 03..19, each atomically; the same input gives byte-identical files, whether the figures
+are drawn in parallel (forked workers, ROVSMC_PLOT_JOBS) or not. setup(matplotlib) sets the one
+style of every figure. numpy and matplotlib are passed in by the caller.
+"""
+
+import math
+import os
+
+from rovsmc_data import (BL_RUNS, CONTROLLERS, DOF, NAME, NU, THRUSTERS, InputError,
+                         atomic_write, fmt, make_dir, remove)
+from rovsmc_report import VELOCITY_ERROR_LIMIT
+
+PROG = "rovsmc_plot"
+
+# Okabe-Ito colours (colour-blind safe), one per controller, the same in every figure.
+COLOR = {"antsmc": "#0072B2", "ntsmc": "#D55E00", "smc": "#009E73"}
+# Styles: real (plant) signal = controller colour, solid; estimate = black, dashed;
+# reference eta_d = black, dotted.
+REAL = dict(linestyle="-", linewidth=1.5)
+EST = dict(color="black", linestyle=(0, (3.5, 2.5)), linewidth=0.9)
+# Where the three controllers are overlaid (tracking), a width/dash per controller as well, so
+# that curves lying on top of each other stay distinguishable (and in black and white).
+OVERLAY = {"antsmc": dict(linestyle="-", linewidth=2.6, zorder=2),
+           "ntsmc": dict(linestyle=(0, (5, 2)), linewidth=1.4, zorder=3),
+           "smc": dict(linestyle="-", linewidth=1.1, zorder=4)}
+REF = dict(color="black", linestyle=(0, (1, 1.3)), linewidth=1.5)
+
+DOF_TEX = {"x": "x", "y": "y", "z": "z", "psi": r"\psi"}
+DOF_UNIT = {"x": "m", "y": "m", "z": "m", "psi": "rad"}
+NU_UNIT = {"u": "m/s", "v": "m/s", "w": "m/s", "r": "rad/s"}
+
+DPI = 150
+ZOOM_LENGTH = 0.5               # s, chattering windows
+ZOOM_START = 30.0               # s, preferred start of the chattering windows (u1-u4)
+U5_ZOOM_LENGTH = 2.0            # s, the u5 window (placed where the sgn runs chatter most)
+
+
+def setup(matplotlib):
+    """The style of every figure; fixed hash salt and no dates, so the SVGs are reproducible."""
+    matplotlib.rcParams.update({
+        "svg.hashsalt": "rovsmc",
+        "svg.fonttype": "path",
+        "font.family": "DejaVu Sans",
+        "font.size": 8.5,
+        "axes.titlesize": 9,
+        "axes.labelsize": 9,
+        "axes.grid": True,
+        "grid.alpha": 0.3,
+        "grid.linewidth": 0.6,
+        "legend.fontsize": 9,
+        "figure.dpi": DPI,
+        "savefig.dpi": DPI,
+        "path.simplify": True,
+        "agg.path.chunksize": 20000,
+    })
+
+
+class Plotter:
+    def __init__(self, np, plt, mpl, dirpath, metrics, runs, quiet):
+        self.np, self.plt, self.mpl = np, plt, mpl
+        self.figdir = os.path.join(dirpath, "figures")
+        self.m = metrics
+        self.runs = runs
+        self.quiet = quiet
+        T = metrics.duration
+        length = min(ZOOM_LENGTH, 0.2 * T)
+        start = ZOOM_START if T >= ZOOM_START + length else max(0.0, 0.6 * T)
+        self.zoom = (start, min(start + length, T))
+        self.zoom5 = self.strongest_window([runs[n] for n in CONTROLLERS], "u5", U5_ZOOM_LENGTH)
+
+    def strongest_window(self, runs, ch, length):
+        """The window of the given length after settling (start on a 0.5 s grid) where the
+        summed total variation of channel ch over the runs is largest: the vertical thruster
+        chatters in bursts of a few seconds, a fixed short window may miss them."""
+        np = self.np
+        S, T = self.m.settling, self.m.duration
+        length = min(length, T - S)
+        starts = np.arange(S, T - length + 1e-9, 0.5)
+        if len(starts) == 0:
+            return (S, T)
+        score = np.zeros(len(starts))
+        for r in runs:
+            c = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r[ch])))])
+            i0 = np.searchsorted(r.t, starts - 1e-12)
+            i1 = np.searchsorted(r.t, starts + length + 1e-12, side="right") - 1
+            score += c[np.maximum(i1, i0)] - c[i0]
+        k = int(np.argmax(score))
+        return (float(starts[k]), float(starts[k] + length))
+
+    # -- helpers ----------------------------------------------------------------------------
+
+    def decimate(self, t, y, buckets=1500):
+        """Min/max decimation per bucket (keeps the first, last, min and max sample of each):
+        the drawn envelope is the same as with every sample, the files are small."""
+        np = self.np
+        n = len(t)
+        if n <= 4 * buckets:
+            return t, y
+        b = int(math.ceil(n / buckets))
+        m = n // b
+        base = np.arange(m) * b
+        Y = y[:m * b].reshape(m, b)
+        idx = np.concatenate([base, base + b - 1, base + Y.argmin(axis=1),
+                              base + Y.argmax(axis=1), np.arange(m * b, n)])
+        idx = np.unique(idx)
+        return t[idx], y[idx]
+
+    def window(self, run, t0, t1):
+        t = run.t
+        return (t >= t0 - 1e-12) & (t <= t1 + 1e-12)
+
+    def figure(self, number, title, width, height, legend_handles=None, ncol=None):
+        fig = self.plt.figure(figsize=(width, height), dpi=DPI, layout="constrained")
+        band = 0.42 + (0.32 if legend_handles else 0.0)
+        fig.get_layout_engine().set(rect=(0, 0, 1, 1 - band / height), h_pad=0.04, w_pad=0.04)
+        fig.text(0.5, 1 - 0.08 / height, f"Fig. {number} — {title}", ha="center", va="top",
+                 fontsize=12.5, fontweight="bold")
+        if legend_handles:
+            fig.legend(handles=legend_handles, loc="upper center", ncol=ncol or len(legend_handles),
+                       bbox_to_anchor=(0.5, 1 - 0.40 / height), frameon=False, fontsize=9.5,
+                       handlelength=3.0)
+        return fig
+
+    def line(self, label, **style):
+        return self.mpl.lines.Line2D([], [], label=label, **style)
+
+    def save(self, fig, number):
+        base = os.path.join(self.figdir, f"fig{number:02d}")
+        atomic_write(base + ".png", lambda p: fig.savefig(p, format="png", dpi=DPI,
+                                                          metadata={"Software": None}))
+        fig.set_layout_engine("none")   # keep the layout of the PNG draw; saves a second solve
+        atomic_write(base + ".svg", lambda p: fig.savefig(p, format="svg", dpi=DPI,
+                                                          metadata={"Date": None}))
+        self.plt.close(fig)
+        return f"wrote {base}.png, {base}.svg"
+
+    def finish_time_axis(self, ax, t0, t1, xlabel=True):
+        ax.set_xlim(t0, t1)
+        if xlabel:
+            ax.set_xlabel("t [s]")
+
+    # -- Figs. 3-5: positions ---------------------------------------------------------------
+
+    def positions(self, number, name):
+        run = self.runs[name]
+        T = self.m.duration
+        zoom_t = min(0.1, T)
+        handles = [self.line(f"real η ({NAME[name]})", color=COLOR[name], **REAL),
+                   self.line("estimated η̂ (observer)", **EST),
+                   self.line(f"inset: observer_convergence_time (|η − η̂| < "
+                             f"{fmt(self.m.observer_band)} from then on)", color="0.45",
+                             linewidth=0.8)]
+        fig = self.figure(number, f"Real and estimated position, output feedback {NAME[name]}",
+                          12, 7.6, handles)
+        axes = fig.subplots(2, 2)
+        for ax, d in zip(axes.flat, DOF):
+            y, yh = run[d], run[d + "_hat"]
+            for sig, style in ((y, dict(color=COLOR[name], **REAL)), (yh, EST)):
+                tt, yy = self.decimate(run.t, sig)
+                ax.plot(tt, yy, **style)
+            self.finish_time_axis(ax, 0, T)
+            ax.set_ylabel(f"${DOF_TEX[d]}$ [{DOF_UNIT[d]}]")
+            ax.set_title(f"${DOF_TEX[d]}$ and $\\hat{{{DOF_TEX[d]}}}$")
+            # Leave the lower right of the axes free for the inset (with its tick labels and
+            # title): the second half of the run must lie in the upper 40 %.
+            late = run.t >= 0.5 * T
+            lo = min(y[late].min(), yh[late].min())
+            top_all = max(y.max(), yh.max())
+            bot_all = min(y.min(), yh.min())
+            span = max(top_all - bot_all, 1e-6)
+            top = top_all + 0.06 * span
+            f = 0.6
+            bottom = min(bot_all - 0.06 * span, (lo - 0.04 * span - f * top) / (1 - f))
+            ax.set_ylim(bottom, top)
+            ins = ax.inset_axes([0.50, 0.14, 0.47, 0.33])
+            w = self.window(run, 0, zoom_t)
+            ins.plot(run.t[w], y[w], color=COLOR[name], **REAL)
+            ins.plot(run.t[w], yh[w], **EST)
+            ins.set_xlim(0, zoom_t)
+            tc = self.m.c(name, "observer_convergence_time", d)
+            if tc is not None and tc <= zoom_t:
+                ins.axvline(tc, color="0.45", linewidth=0.8, linestyle="-")
+                ins.text(tc, 0.95, f" {tc:.3g} s", transform=ins.get_xaxis_transform(),
+                         fontsize=7, va="top", ha="left", color="0.25")
+            ins.set_title(f"zoom: first {zoom_t:g} s", fontsize=7.5, pad=2)
+            ins.tick_params(labelsize=7)
+            ins.grid(True, alpha=0.3)
+            ins.set_facecolor("white")
+        return self.save(fig, number)
+
+    # -- Figs. 6-8: velocities --------------------------------------------------------------
+
+    def velocities(self, number, name):
+        run = self.runs[name]
+        T = self.m.duration
+        z1 = min(2.0, T)
+        handles = [self.line(f"real ν ({NAME[name]})", color=COLOR[name], **REAL),
+                   self.line("estimated ν̂ (observer)", **EST),
+                   self.line(f"±{fmt(VELOCITY_ERROR_LIMIT)} around ν (claim b)", color="0.6",
+                             linewidth=0.8, linestyle="-")]
+        fig = self.figure(number, f"Real and estimated velocity, output feedback {NAME[name]}",
+                          12, 9.6, handles)
+        axes = fig.subplots(4, 2, gridspec_kw=dict(width_ratios=[1.6, 1]))
+        for row, v in enumerate(NU):
+            y, yh = run[v], run[v + "_hat"]
+            ax, az = axes[row]
+            for sig, style in ((y, dict(color=COLOR[name], **REAL)), (yh, EST)):
+                tt, yy = self.decimate(run.t, sig)
+                ax.plot(tt, yy, **style)
+            ax.axvspan(0, z1, color="0.85", zorder=0, linewidth=0)
+            self.finish_time_axis(ax, 0, T, xlabel=(row == 3))
+            ax.set_ylabel(f"${v}$ [{NU_UNIT[v]}]")
+            ax.set_title(f"${v}$ and $\\hat{{{v}}}$, whole run (grey: zoomed at right)")
+            w = self.window(run, 0, z1)
+            az.fill_between(run.t[w], y[w] - VELOCITY_ERROR_LIMIT, y[w] + VELOCITY_ERROR_LIMIT,
+                            color="0.9", linewidth=0)
+            az.plot(run.t[w], y[w] - VELOCITY_ERROR_LIMIT, color="0.6", linewidth=0.8)
+            az.plot(run.t[w], y[w] + VELOCITY_ERROR_LIMIT, color="0.6", linewidth=0.8)
+            az.plot(run.t[w], y[w], color=COLOR[name], **REAL)
+            az.plot(run.t[w], yh[w], **EST)
+            self.finish_time_axis(az, 0, z1, xlabel=(row == 3))
+            az.set_title(f"zoom: first {z1:g} s")
+        return self.save(fig, number)
+
+    # -- Figs. 9, 15: tracking --------------------------------------------------------------
+
+    def tracking(self, number, names, title):
+        np = self.np
+        T = self.m.duration
+        S = self.m.settling
+        band = self.m.band
+        handles = [self.line("reference $\\eta_d$", **REF)]
+        handles += [self.line(NAME[n.replace("_bl", "")], color=COLOR[n.replace("_bl", "")],
+                              **OVERLAY[n.replace("_bl", "")]) for n in names]
+        handles.append(self.line(f"convergence band ±{fmt(band)}", color="0.5", linewidth=0.8,
+                                 linestyle=(0, (5, 3))))
+        fig = self.figure(number, title, 12, 10.0, handles)
+        axes = fig.subplots(4, 2, gridspec_kw=dict(width_ratios=[1, 1]))
+        # Common error scale: 2.5 x the largest error after settling, at least 2 bands.
+        emax = 0.0
+        for n in names:
+            r = self.runs[n]
+            late = r.t >= S
+            for d in DOF:
+                emax = max(emax, float(np.abs(r[d][late] - r[d + "_d"][late]).max()))
+        elim = max(2.5 * emax, 2.0 * band)
+        for row, d in enumerate(DOF):
+            ax, ae = axes[row]
+            ref = self.runs[names[0]]
+            for n in names:
+                r = self.runs[n]
+                c = n.replace("_bl", "")
+                tt, yy = self.decimate(r.t, r[d])
+                ax.plot(tt, yy, color=COLOR[c], **OVERLAY[c])
+                tt, ee = self.decimate(r.t, r[d] - r[d + "_d"])
+                ae.plot(tt, ee, color=COLOR[c], **OVERLAY[c])
+                tc = self.m.c(n, "convergence_time", d)
+                if tc is not None:
+                    level = {"antsmc": 0.9, "ntsmc": 0.76, "smc": 0.62}[c]
+                    ae.plot([tc], [level * elim], marker="v", color=COLOR[c], markersize=7,
+                            markeredgecolor="white", markeredgewidth=0.5, zorder=6,
+                            linestyle="none")
+            tt, yy = self.decimate(ref.t, ref[d + "_d"])
+            ax.plot(tt, yy, **REF)
+            self.finish_time_axis(ax, 0, T, xlabel=(row == 3))
+            ax.set_ylabel(f"${DOF_TEX[d]}$ [{DOF_UNIT[d]}]")
+            ax.set_title(f"${DOF_TEX[d]}$ against ${DOF_TEX[d]}_d$")
+            for s in (-band, band):
+                ae.axhline(s, color="0.5", linewidth=0.8, linestyle=(0, (5, 3)))
+            ae.axhline(0, color="0.75", linewidth=0.6)
+            ae.set_ylim(-elim, elim)
+            self.finish_time_axis(ae, 0, T, xlabel=(row == 3))
+            ae.set_ylabel(f"$e_{{{DOF_TEX[d]}}}$ [{DOF_UNIT[d]}]")
+            ae.set_title(f"tracking error $e_{{{DOF_TEX[d]}}} = {DOF_TEX[d]} - {DOF_TEX[d]}_d$ "
+                         "(clipped; ▼ convergence_time)")
+        return self.save(fig, number)
+
+    # -- Fig. 10: adaptive gains ------------------------------------------------------------
+
+    def gains(self, number, name):
+        np = self.np
+        run = self.runs[name]
+        T = self.m.duration
+        S = self.m.settling
+        handles = [self.line(f"$\\hat K$ ({NAME[name]})", color=COLOR[name], **REAL),
+                   self.line(f"$\\hat\\gamma_2$ ({NAME[name]})", color="#CC79A7", **REAL)]
+        fig = self.figure(number, f"Estimated parameters of {NAME[name]}: "
+                          "adaptive gains $\\hat K$ and $\\hat\\gamma_2$", 12, 9.6, handles)
+        axes = fig.subplots(4, 2)
+        kunit = {"x": "m/s²", "y": "m/s²", "z": "m/s²", "psi": "rad/s²"}
+        gunit = {"x": "N", "y": "N", "z": "N", "psi": "N·m"}
+        for row, d in enumerate(DOF):
+            ak, ag = axes[row]
+            for ax, key, color, unit, sub in (
+                    (ak, "K_" + d, COLOR[name], kunit[d], f"\\hat K_{{{DOF_TEX[d]}}}"),
+                    (ag, "gamma2_" + d, "#CC79A7", gunit[d], f"\\hat\\gamma_{{2,{DOF_TEX[d]}}}")):
+                y = run[key]
+                tt, yy = self.decimate(run.t, y)
+                ax.plot(tt, yy, color=color, **REAL)
+                self.finish_time_axis(ax, 0, T, xlabel=(row == 3))
+                ax.set_ylabel(f"${sub}$ [{unit}]")
+                ax.set_title(f"${sub}$")
+                late = run.t >= S
+                lo, hi = float(y[late].min()), float(y[late].max())
+                peak = float(np.abs(y).max())
+                # An inset with its own scale after settling if the settled part is flat on the
+                # full scale (K decays from its peak to a small constant).
+                if peak > 0 and (hi - lo) < 0.2 * peak and hi < 0.6 * peak:
+                    ins = ax.inset_axes([0.42, 0.38, 0.55, 0.52])
+                    tt, yy = self.decimate(run.t[late], y[late], 800)
+                    ins.plot(tt, yy, color=color, linewidth=1.0)
+                    ins.set_xlim(S, T)
+                    pad = max(hi - lo, 1e-3 * max(abs(hi), 1e-9))
+                    ins.set_ylim(lo - 0.6 * pad, hi + 0.6 * pad)
+                    ins.set_title(f"after settling, t ≥ {fmt(S)} s (own scale)", fontsize=7.5,
+                                  pad=2)
+                    ins.tick_params(labelsize=7)
+                    ins.grid(True, alpha=0.3)
+                    ins.set_facecolor("white")
+                    ins.yaxis.get_major_formatter().set_useOffset(False)
+                else:
+                    ax.yaxis.get_major_formatter().set_useOffset(False)
+        return self.save(fig, number)
+
+    # -- Figs. 11-13, 16-18: thruster forces u1-u4 ------------------------------------------
+
+    def zoom_spans(self, names, channels, window):
+        """Per channel, one vertical span for the zoom panels of all controllers of a set, so
+        that the amplitudes compare across figures of the set."""
+        np = self.np
+        t0, t1 = window
+        spans = {}
+        for ch in channels:
+            p = 0.0
+            for n in names:
+                r = self.runs[n]
+                w = self.window(r, t0, t1)
+                p = max(p, float(np.ptp(r[ch][w])))
+            spans[ch] = max(1.2 * p, 1e-3)
+        return spans
+
+    def zoom_panel(self, az, run, ch, color, span, title, xlabel, window):
+        np = self.np
+        t0, t1 = window
+        w = self.window(run, t0, t1)
+        y = run[ch][w]
+        az.plot(run.t[w], y, color=color, linewidth=1.0)
+        mid = 0.5 * (float(y.max()) + float(y.min()))
+        az.set_ylim(mid - 0.5 * span, mid + 0.5 * span)
+        az.set_xlim(t0, t1)
+        az.yaxis.get_major_formatter().set_useOffset(False)
+        az.text(0.02, 0.04, f"peak-to-peak {fmt(np.ptp(y))} N", transform=az.transAxes,
+                fontsize=7.5, ha="left", va="bottom",
+                bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="0.7",
+                          alpha=0.9))
+        az.set_title(title)
+        if xlabel:
+            az.set_xlabel("t [s]")
+
+    def thrusters(self, number, name, set_names, title):
+        run = self.runs[name]
+        c = name.replace("_bl", "")
+        T = self.m.duration
+        t0, t1 = self.zoom
+        spans = self.zoom_spans(set_names, THRUSTERS[:4], self.zoom)
+        handles = [self.line(f"{NAME[c]}: actual (lagged) thruster force", color=COLOR[c], **REAL)]
+        fig = self.figure(number, title, 12, 9.6, handles)
+        axes = fig.subplots(4, 2, gridspec_kw=dict(width_ratios=[1.6, 1]))
+        for row, ch in enumerate(THRUSTERS[:4]):
+            ax, az = axes[row]
+            tt, yy = self.decimate(run.t, run[ch])
+            ax.plot(tt, yy, color=COLOR[c], linewidth=0.9)
+            ax.axvspan(t0, t1, color="0.8", zorder=0, linewidth=0)
+            self.finish_time_axis(ax, 0, T, xlabel=(row == 3))
+            ax.set_ylabel(f"$u_{row + 1}$ [N]")
+            ax.set_title(f"$u_{row + 1}$, whole run (grey band: zoomed at right)")
+            self.zoom_panel(az, run, ch, COLOR[c], spans[ch],
+                            f"zoom t = {t0:g}–{t1:g} s (span {fmt(spans[ch])} N, "
+                            "same for all three)", row == 3, self.zoom)
+        return self.save(fig, number)
+
+    # -- Figs. 14, 19: u5 -------------------------------------------------------------------
+
+    def vertical_thruster(self, number, names, title):
+        T = self.m.duration
+        t0, t1 = self.zoom5
+        span = self.zoom_spans(names, ["u5"], self.zoom5)["u5"]
+        handles = [self.line(NAME[n.replace("_bl", "")], color=COLOR[n.replace("_bl", "")], **REAL)
+                   for n in names]
+        fig = self.figure(number, title, 12, 7.6, handles)
+        gs = fig.add_gridspec(2, 3, height_ratios=[1.25, 1])
+        ax = fig.add_subplot(gs[0, :])
+        # Draw the fixed-gain controllers first so that ANTSMC stays visible on top.
+        for n in reversed(names):
+            r = self.runs[n]
+            tt, yy = self.decimate(r.t, r["u5"], 2500)
+            ax.plot(tt, yy, color=COLOR[n.replace("_bl", "")], linewidth=0.9)
+        ax.axvspan(t0, t1, color="0.8", zorder=0, linewidth=0)
+        self.finish_time_axis(ax, 0, T)
+        ax.set_ylabel("$u_5$ [N]")
+        ax.set_title("$u_5$ (vertical thruster), whole run; grey band: zoomed below, the "
+                     f"{fmt(t1 - t0)} s after settling where the sgn runs' $u_5$ varies most")
+        for i, n in enumerate(names):
+            az = fig.add_subplot(gs[1, i])
+            c = n.replace("_bl", "")
+            self.zoom_panel(az, self.runs[n], "u5", COLOR[c], span,
+                            f"{NAME[c]}: zoom t = {t0:g}–{t1:g} s (span {fmt(span)} N)", True,
+                            self.zoom5)
+            if i == 0:
+                az.set_ylabel("$u_5$ [N]")
+        return self.save(fig, number)
+
+    # -- all --------------------------------------------------------------------------------
+
+    def remove_temporaries(self):
+        import glob
+        for number in range(3, 20):
+            for ext in ("png", "svg"):
+                for tmp in glob.glob(os.path.join(glob.escape(self.figdir),
+                                                  f".fig{number:02d}.{ext}.*.tmp")):
+                    remove(tmp)
+
+    def tasks(self):
+        """Figs. 3-19 as (method, arguments), in order."""
+        bl = "with boundary layer"
+        t = []
+        for i, n in enumerate(CONTROLLERS):
+            t.append(("positions", (3 + i, n)))
+        for i, n in enumerate(CONTROLLERS):
+            t.append(("velocities", (6 + i, n)))
+        t.append(("tracking", (9, CONTROLLERS, "Tracking of ANTSMC, NTSMC and SMC")))
+        t.append(("gains", (10, "antsmc")))
+        for i, n in enumerate(CONTROLLERS):
+            t.append(("thrusters", (11 + i, n, CONTROLLERS,
+                                    f"Control inputs u1–u4 of output feedback {NAME[n]}")))
+        t.append(("vertical_thruster", (14, CONTROLLERS,
+                                        "Control input u5 of ANTSMC, NTSMC and SMC")))
+        t.append(("tracking", (15, BL_RUNS, f"Tracking of ANTSMC, NTSMC and SMC {bl}")))
+        for i, n in enumerate(BL_RUNS):
+            t.append(("thrusters", (16 + i, n, BL_RUNS, "Control inputs u1–u4 of output "
+                                    f"feedback {NAME[CONTROLLERS[i]]} {bl}")))
+        t.append(("vertical_thruster", (19, BL_RUNS,
+                                        f"Control input u5 of ANTSMC, NTSMC and SMC {bl}")))
+        return t
+
+    def all(self):
+        """Draws every figure. Figures are independent, so they are drawn by forked worker
+        processes when there is more than one CPU (ROVSMC_PLOT_JOBS overrides the count); each
+        figure's files are the same whichever process draws them."""
+        global _PLOTTER
+        make_dir(self.figdir)
+        tasks = self.tasks()
+        jobs = _jobs(len(tasks))
+        if jobs > 1:
+            import multiprocessing
+            _PLOTTER = self
+            pool = multiprocessing.get_context("fork").Pool(jobs)
+            try:
+                for k, message in enumerate(pool.imap(_draw, tasks)):
+                    if not self.quiet:
+                        print(f"{PROG}: [{k + 1}/{len(tasks)}] {message}", flush=True)
+                pool.close()
+            except BaseException:
+                # Stop the other workers; a worker stopped while writing leaves its temporary.
+                pool.terminate()
+                pool.join()
+                self.remove_temporaries()
+                raise
+            finally:
+                pool.join()
+                _PLOTTER = None
+        else:
+            for k, (name, args) in enumerate(tasks):
+                message = getattr(self, name)(*args)
+                if not self.quiet:
+                    print(f"{PROG}: [{k + 1}/{len(tasks)}] {message}", flush=True)
+
+
+_PLOTTER = None
+
+
+def _draw(task):
+    name, args = task
+    return getattr(_PLOTTER, name)(*args)
+
+
+def _jobs(n):
+    env = os.environ.get("ROVSMC_PLOT_JOBS", "").strip()
+    if env:
+        try:
+            return max(1, min(n, int(env)))
+        except ValueError:
+            raise InputError(f"ROVSMC_PLOT_JOBS={env!r}: not an integer")
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cpus = os.cpu_count() or 1
+    import multiprocessing
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return 1
+    return max(1, min(n, cpus, 8))
