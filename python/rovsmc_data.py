@@ -275,6 +275,14 @@ def load_paper(dirpath, np):
 STUDY_HINT = "run `rovsmc study FILE --out DIR` first"
 
 
+class StudyRow(dict):
+    """One row of runs.csv, keyed by the header's names; .line is its line in the file."""
+
+    def __init__(self, values, line):
+        super().__init__(values)
+        self.line = line
+
+
 def load_study(dirpath):
     """(rows of runs.csv as dicts keyed by the header's names, summary.json) of a study."""
     path = os.path.join(dirpath, "runs.csv")
@@ -289,8 +297,7 @@ def load_study(dirpath):
         if None in row or any(v is None for v in row.values()):
             raise InputError(f"{path}:{line}: malformed: {len(row)} columns, expected "
                              f"{len(reader.fieldnames)}")
-        row[""] = line   # the line, for messages
-        rows.append(row)
+        rows.append(StudyRow(row, line))
     summary = read_json(os.path.join(dirpath, "summary.json"), STUDY_HINT)
     for key in ("study", "samples", "controllers"):
         if key not in summary:
@@ -306,7 +313,7 @@ def study_number(path, row, column):
     try:
         return float(row[column])
     except ValueError:
-        raise InputError(f"{path}:{row['']}: malformed: column '{column}' is "
+        raise InputError(f"{path}:{row.line}: malformed: column '{column}' is "
                          f"{row[column]!r}, not a number")
 
 

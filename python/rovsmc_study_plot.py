@@ -6,12 +6,18 @@
 writes DIR/figures/study_boxplots.png: per controller, box plots (5th-95th percentile whiskers)
 of the main metrics over the ok runs; and, for a sweep, DIR/figures/study_sweep.png: the median
 max-DOF tracking RMS over the grid (a heat map per controller for two keys, a curve per
-controller for one). Needs numpy and matplotlib (Debian: python3-matplotlib); exits 3 without.
+controller for one). runs.csv is read by its header's column names (rovsmc_data.load_study,
+the loader rovsmc_plot.py uses too); each figure is written atomically. Needs numpy and
+matplotlib (Debian: python3-matplotlib). Exit status: 0 ok, 1 cannot write, 2 bad input (usage,
+a missing or malformed file, numpy or matplotlib missing).
 """
-import csv
-import json
 import os
 import sys
+
+sys.dont_write_bytecode = True   # no __pycache__ in the source tree or the install directory
+
+from rovsmc_data import (EXIT_INPUT, EXIT_OK, EXIT_OUTPUT, InputError, OutputError,  # noqa: E402
+                         atomic_write, load_study, make_dir, study_number)
 
 try:
     import numpy as np
@@ -20,8 +26,9 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 except ImportError as e:  # pragma: no cover
-    sys.stderr.write(f"rovsmc_study_plot.py: {e}; install python3-matplotlib\n")
-    sys.exit(3)
+    sys.stderr.write(f"rovsmc_study_plot.py: error: {e}; install python3-matplotlib "
+                     "(scripts/install-deps)\n")
+    sys.exit(EXIT_INPUT)
 
 DOF = ("x", "y", "z", "psi")
 VEL = ("u", "v", "w", "r")
@@ -39,13 +46,16 @@ METRICS = [
 ]
 
 
-def read_rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+RUNS_CSV = "runs.csv"   # set by main to the path read, for messages
 
 
 def metric(row, columns):
-    return max(float(row[c]) for c in columns)
+    return max(study_number(RUNS_CSV, row, c) for c in columns)
+
+
+def save(fig, out):
+    atomic_write(out, lambda p: fig.savefig(p, format="png", dpi=110))
+    plt.close(fig)
 
 
 def boxplots(rows, summary, out, controllers):
@@ -73,8 +83,7 @@ def boxplots(rows, summary, out, controllers):
     fig.suptitle(f"{summary['study']}: {summary['samples']} samples; success rate vs spec: {rates}",
                  fontsize=10)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def sweep_figure(rows, summary, out, controllers):
@@ -135,31 +144,36 @@ def sweep_figure(rows, summary, out, controllers):
         fig.suptitle(f"{summary['study']}: median over the ok runs of each grid point", fontsize=10)
     else:
         fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def main(argv):
+    global RUNS_CSV
     args = [a for a in argv[1:] if not a.startswith("--")]
     quiet = "--quiet" in argv
     if len(args) != 1:
         sys.stderr.write(__doc__)
-        return 2
+        return EXIT_INPUT
     directory = args[0]
-    rows = read_rows(os.path.join(directory, "runs.csv"))
-    with open(os.path.join(directory, "summary.json")) as f:
-        summary = json.load(f)
-    controllers = list(summary["controllers"].keys())
-    figures = os.path.join(directory, "figures")
-    os.makedirs(figures, exist_ok=True)
-    written = [os.path.join(figures, "study_boxplots.png")]
-    boxplots(rows, summary, written[0], controllers)
-    if summary.get("sweep"):
-        written.append(os.path.join(figures, "study_sweep.png"))
-        sweep_figure(rows, summary, written[-1], controllers)
+    try:
+        RUNS_CSV, rows, summary = load_study(directory)
+        controllers = list(summary["controllers"].keys())
+        figures = os.path.join(directory, "figures")
+        make_dir(figures)
+        written = [os.path.join(figures, "study_boxplots.png")]
+        boxplots(rows, summary, written[0], controllers)
+        if summary.get("sweep"):
+            written.append(os.path.join(figures, "study_sweep.png"))
+            sweep_figure(rows, summary, written[-1], controllers)
+    except InputError as e:
+        sys.stderr.write(f"rovsmc_study_plot.py: error: {e}\n")
+        return EXIT_INPUT
+    except OutputError as e:
+        sys.stderr.write(f"rovsmc_study_plot.py: error: {e}\n")
+        return EXIT_OUTPUT
     if not quiet:
         print("wrote " + ", ".join(written))
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":
