@@ -23,7 +23,8 @@ FASTER_FACTOR = 0.5             # claim (d)
 GAIN_WINDOW = 20.0              # s, claim (e)
 GAIN_TOLERANCE = 0.02           # claim (e), fraction of the peak
 EFFORT_FACTOR = 10.0            # claim (f)
-BL_RMS_TOLERANCE = 0.30         # claim (g)
+BL_RMS_TOLERANCE = 0.30         # claim (g1)
+BL_REDUCTION_FACTOR = 10.0      # claim (g2), NTSMC and SMC (fixed gains)
 
 HOLDS, FAILS = "holds", "does not hold"
 
@@ -182,10 +183,12 @@ class Report:
                  "ANTSMC than for NTSMC and for SMC, on every DOF.", ok, body, embed=False)
 
     # (d) ---------------------------------------------------------------------------------
-    def tracking(self):
-        A = {d: self.m.c("antsmc", "convergence_time", d) for d in DOF}
-        N = {d: self.m.c("ntsmc", "convergence_time", d) for d in DOF}
-        S = {d: self.m.c("smc", "convergence_time", d) for d in DOF}
+    def convergence(self, suffix):
+        """Claim (d)'s test on the runs antsmc, ntsmc, smc + suffix: (ok, table of
+        convergence_time, table of the derived numbers)."""
+        A = {d: self.m.c("antsmc" + suffix, "convergence_time", d) for d in DOF}
+        N = {d: self.m.c("ntsmc" + suffix, "convergence_time", d) for d in DOF}
+        S = {d: self.m.c("smc" + suffix, "convergence_time", d) for d in DOF}
 
         def faster(x, s):
             return x is not None and (s is None or x < FASTER_FACTOR * s)
@@ -197,7 +200,8 @@ class Report:
         fn = [faster(N[d], S[d]) for d in DOF]
         cl = [close(A[d], N[d]) for d in DOF]
         ok = all(fa) and all(fn) and all(cl)
-        rows = [[f"`{run}`"] + [fmt(self.m.c(run, "convergence_time", d)) for d in DOF]
+        rows = [[f"`{run}{suffix}`"] + [fmt(self.m.c(run + suffix, "convergence_time", d))
+                                        for d in DOF]
                 for run in CONTROLLERS]
         half = [None if S[d] is None else FASTER_FACTOR * S[d] for d in DOF]
         diff = [None if A[d] is None or N[d] is None else abs(A[d] - N[d]) for d in DOF]
@@ -212,14 +216,17 @@ class Report:
             ["0.5 × max(ANTSMC, NTSMC)"] + [fmt(v) for v in halfmax],
             ["|ANTSMC − NTSMC| < 0.5 × max"] + [mark(g) for g in cl],
         ]
+        return ok, table(["run", "x", "y", "z", "ψ"], rows), table(["", "x", "y", "z", "ψ"], drows)
+
+    def tracking(self):
+        ok, times, derived = self.convergence("")
         rms = [[f"`{run}`"] + [fmt(self.m.c(run, "tracking_rms", d)) for d in DOF]
                for run in CONTROLLERS]
         mx = [[f"`{run}`"] + [fmt(self.m.c(run, "tracking_max", d)) for d in DOF]
               for run in CONTROLLERS]
         body = ("`convergence_time` [s] from metrics.json: the time after which "
                 f"|η − η_d| stays below the band {fmt(self.m.band)} (— : never):\n\n"
-                + table(["run", "x", "y", "z", "ψ"], rows)
-                + "\n\nDerived:\n\n" + table(["", "x", "y", "z", "ψ"], drows)
+                + times + "\n\nDerived:\n\n" + derived
                 + f"\n\n`tracking_rms` after settling (t ≥ {fmt(self.m.settling)} s) "
                   "[m, m, m, rad], metrics.json:\n\n" + table(["run", "x", "y", "z", "ψ"], rms)
                 + "\n\n`tracking_max` after settling [m, m, m, rad], metrics.json:\n\n"
@@ -285,8 +292,12 @@ class Report:
                     f"[{fmt(w2[0])}, {fmt(w2[1])}] s of the time after settling")
         m1 = (r.t >= w1[0] - 1e-12) & (r.t < w1[1] - 1e-12)
         m2 = r.t >= w2[0] - 1e-12
-        rows, ok = [], True
+        rows, ok, start_rows = [], True, []
         for key, sym, final in (("K", "K̂", "final_gain"), ("gamma2", "γ̂2", "final_gamma2")):
+            first = [float(r[f"{key}_{d}"][0]) for d in DOF]
+            zero = [v == 0.0 for v in first]
+            ok = ok and all(zero)
+            start_rows.append([sym] + [fmt(v) + " " + mark(z) for v, z in zip(first, zero)])
             for d in DOF:
                 y = r[f"{key}_{d}"]
                 peak = float(np.abs(y).max())
@@ -320,9 +331,12 @@ class Report:
                          "final"], rows)
                 + "\n\nFinal gains of all three controllers (metrics.json; NTSMC and SMC use "
                   "fixed gains), K [m/s², rad/s² for ψ], γ2 [N, N·m for ψ]:\n\n"
-                + table(["run", "metric", "x", "y", "z", "ψ"], frows))
+                + table(["run", "metric", "x", "y", "z", "ψ"], frows)
+                + "\n\nThe gains at t = 0 (the first row of `data/antsmc.csv`):\n\n"
+                + table(["gain", "x", "y", "z", "ψ"], start_rows))
         self.add("e", "Adaptive gains settle to constants", [10],
                  "the adaptive gains K̂ and γ̂2 of ANTSMC start at 0 and converge to constants.",
+                 "both gains are 0 at t = 0 on every DOF; "
                  f"for every DOF and both gains, the ripple (max − min) over the last "
                  f"{fmt(GAIN_WINDOW)} s is < {pct(GAIN_TOLERANCE)} of the gain's peak over the "
                  f"run, and the means over the first {fmt(GAIN_WINDOW)} s after settling and the "
@@ -385,14 +399,22 @@ class Report:
         tv_rows, low_rows, ok2 = [], [], True
         for c in CONTROLLERS:
             b = c + "_bl"
-            good = []
+            good, ratios = [], []
             for d in DOF:
                 x, y = self.m.c(c, "tau_total_variation", d), self.m.c(b, "tau_total_variation", d)
-                good.append(x is not None and y is not None and y < x)
+                if c == "antsmc":
+                    good.append(x is not None and y is not None and y < x)
+                else:
+                    ratios.append(self.ratio(x, y))
+                    good.append(ratios[-1] is not None and ratios[-1] >= BL_REDUCTION_FACTOR)
             ok2 = ok2 and all(good)
             tv_rows.append([f"`{c}`"] + [fmt(self.m.c(c, "tau_total_variation", d)) for d in DOF])
             tv_rows.append([f"`{b}`"] + [fmt(self.m.c(b, "tau_total_variation", d)) for d in DOF])
-            low_rows.append([f"{NAME[c]}: BL < sgn"] + [mark(g) for g in good])
+            if c == "antsmc":
+                low_rows.append([f"{NAME[c]}: BL < sgn"] + [mark(g) for g in good])
+            else:
+                low_rows.append([f"{NAME[c]}: sgn / BL ≥ {fmt(BL_REDUCTION_FACTOR)}"]
+                                + [fmt(x) + " " + mark(g) for x, g in zip(ratios, good)])
         lowest = []
         for d in DOF:
             a = self.m.c("antsmc_bl", "tau_total_variation", d)
@@ -400,6 +422,8 @@ class Report:
             lowest.append(a is not None and all(o is not None and a < o for o in others))
         ok3 = all(lowest)
         low_rows.append(["ANTSMC_bl lowest of the BL runs"] + [mark(g) for g in lowest])
+        order, times, derived = self.convergence("_bl")
+        ok1 = ok1 and order
         ok = ok1 and ok2 and ok3
         delta = self.m.boundary_layer()
         dtext = (f"Δ = {fmt(delta)}" if delta is not None
@@ -410,6 +434,8 @@ class Report:
                 "[m, m, m, rad], metrics.json:\n\n"
                 + table(["run", "x", "y", "z", "ψ"], rms_rows)
                 + "\n\n" + table(["derived", "x", "y", "z", "ψ"], rel_rows)
+                + "\n\nThe convergence order of (d) with the boundary layer (Fig. 15), "
+                  "`convergence_time` [s], metrics.json:\n\n" + times + "\n\n" + derived
                 + f"\n\n(g2) chattering reduced for all three: {verdict(ok2)}; (g3) ANTSMC still "
                   f"the smoothest: {verdict(ok3)}. `tau_total_variation` after settling "
                   "[N/s, N·m/s for ψ], metrics.json:\n\n"
@@ -421,8 +447,12 @@ class Report:
                  "reduced for all three controllers, and ANTSMC still gives the smoothest "
                  "control effort.",
                  f"(g1) `tracking_rms` with boundary layer within {pct(BL_RMS_TOLERANCE)} of "
-                 "without, for every controller and DOF; (g2) `tau_total_variation` lower with "
-                 "boundary layer than without, for all three controllers on every DOF; (g3) "
+                 "without, for every controller and DOF, and (d)'s criterion on "
+                 "`convergence_time` holds for the boundary-layer runs; (g2) "
+                 "`tau_total_variation` with boundary layer at least "
+                 f"{fmt(BL_REDUCTION_FACTOR)}× lower than without for NTSMC and SMC, and lower "
+                 "for ANTSMC (whose adaptive K̂ already keeps its switching small), on every "
+                 "DOF; (g3) "
                  "`antsmc_bl`'s `tau_total_variation` the lowest of the three boundary-layer "
                  "runs on every DOF.", ok, body)
 

@@ -36,12 +36,12 @@ target_compile_definitions(rovsmc_unit_tests PRIVATE
   ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rovsmc_unit_tests DISCOVERY_TIMEOUT 60)
 
-# The paper's claims about Figs. 3-19 (Section IV) on full 50-s runs.
-add_executable(rovsmc_claims_tests test_claims.cpp)
-target_link_libraries(rovsmc_claims_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
-# One process for the whole suite: the seven 50-s runs are shared by every claim.
-add_test(NAME paper_claims COMMAND rovsmc_claims_tests)
-set_tests_properties(paper_claims PROPERTIES LABELS claims)
+# What the boundary layer does to ANTSMC's effort, on full 50-s runs (the fact behind the
+# report's reading of claim g2; the claims themselves: paper_claims below).
+add_executable(rovsmc_boundary_layer_tests test_boundary_layer.cpp)
+target_link_libraries(rovsmc_boundary_layer_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
+add_test(NAME boundary_layer_floor COMMAND rovsmc_boundary_layer_tests)
+set_tests_properties(boundary_layer_floor PROPERTIES LABELS claims)
 
 # The command-line contract: exit codes, messages, files.
 if(ROVSMC_BUILD_APPS)
@@ -75,6 +75,12 @@ if(ROVSMC_BUILD_APPS)
     COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_paper.py
             $<TARGET_FILE:rovsmc_cli>)
   set_tests_properties(paper_command PROPERTIES LABELS paper TIMEOUT 900)
+  # The paper's claims (a)-(g) about Figs. 3-19 (Section IV) on the full 50-s scenario, as the
+  # one judge, python/rovsmc_report.py, gives them in report.md.
+  add_test(NAME paper_claims
+    COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_claims.py
+            $<TARGET_FILE:rovsmc_cli> ${PROJECT_SOURCE_DIR}/python/rovsmc_plot.py)
+  set_tests_properties(paper_claims PROPERTIES LABELS claims TIMEOUT 600)
 endif()
 
 # `rovsmc study`: determinism across threads, shards and MPI ranks; merge; SIGINT; exit codes.

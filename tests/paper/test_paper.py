@@ -14,6 +14,10 @@ import tempfile
 import unittest
 import xml.etree.ElementTree as ET
 
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+from rovsmc_report import verdicts  # noqa: E402  (claim letter -> verdict, from report.md)
+
 CLI = None
 SHORT = ["--set", "simulation.duration=20", "--set", "simulation.settling_time=10",
          "--set", "simulation.log_interval=0.01"]
@@ -28,14 +32,6 @@ def rovsmc(*args):
 def fmt(v):
     """The report's number format (4 significant digits, null as an em dash)."""
     return "—" if v is None else f"{v:.4g}"
-
-
-def verdicts(report):
-    """Claim letter -> verdict, from the section headings '## (a) ...: holds'."""
-    out = {}
-    for m in re.finditer(r"^## \(([a-z])\) .*: (holds|does not hold)$", report, re.M):
-        out[m.group(1)] = m.group(2)
-    return out
 
 
 class Paper(unittest.TestCase):
