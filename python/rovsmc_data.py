@@ -113,8 +113,41 @@ class Metrics:
         if not (self.duration > 0 and self.log_interval > 0 and 0 <= self.settling < self.duration):
             raise InputError(f"{path}: settings: inconsistent duration/log_interval/settling_time")
         self.settings = self.get("settings")
+        self.schema = self.read_schema()
         for run in runs:
             self.run_checks(run)
+
+    SHAPES = ("per_dof", "per_thruster", "scalar")
+
+    def read_schema(self):
+        """metrics.json's "metric_schema" (the metric list declared once in the library:
+        name, unit, shape, components) as {name: entry}; None for the output of a rovsmc
+        that did not write it."""
+        if "metric_schema" not in self.data:
+            return None
+        entries = self.data["metric_schema"]
+        if not isinstance(entries, list):
+            raise InputError(f"{self.path}: malformed: metric_schema is not a list")
+        schema = {}
+        for i, e in enumerate(entries):
+            where = f"{self.path}: malformed: metric_schema[{i}]"
+            if not isinstance(e, dict):
+                raise InputError(f"{where} is not an object")
+            for key, kind in (("name", str), ("unit", str), ("shape", str),
+                              ("components", list)):
+                if not isinstance(e.get(key), kind):
+                    raise InputError(f"{where}.{key} is {json.dumps(e.get(key))}, expected a "
+                                     + ("list" if kind is list else "string"))
+            if e["shape"] not in self.SHAPES:
+                raise InputError(f"{where}.shape is {json.dumps(e['shape'])}; allowed: "
+                                 + ", ".join(self.SHAPES))
+            schema[e["name"]] = e
+        return schema
+
+    def unit(self, name):
+        """The unit of metric `name` from metric_schema ("" if none), None without a schema."""
+        return None if self.schema is None or name not in self.schema \
+            else self.schema[name]["unit"]
 
     def get(self, *keys):
         v = self.data
@@ -145,6 +178,16 @@ class Metrics:
             raise InputError(f"{self.path}: controllers.{run}.status is {json.dumps(status)}: "
                              f"the run did not complete, nothing to plot")
         self.number("controllers", run, "simulated_time")
+        for name, e in (self.schema or {}).items():
+            if name not in c:
+                raise InputError(f"{self.path}: malformed: missing key controllers.{run}.{name} "
+                                 "(declared in metric_schema)")
+            if e["shape"] == "scalar":
+                self.number("controllers", run, name, nullable=True)
+            elif not isinstance(c[name], dict) or list(c[name]) != e["components"]:
+                raise InputError(f"{self.path}: malformed: controllers.{run}.{name} must be an "
+                                 f"object with the keys {', '.join(e['components'])} "
+                                 "(metric_schema)")
         for key, value in c.items():
             if key in ("status", "sampling", "fault"):
                 continue   # how the run went and how its controller ran, not numbers

@@ -29,14 +29,20 @@ BL_REDUCTION_FACTOR = 10.0      # claim (g2), NTSMC and SMC (fixed gains)
 HOLDS, FAILS = "holds", "does not hold"
 
 DOF_SYMBOL = {"x": "x", "y": "y", "z": "z", "psi": "ψ"}
-# Display units of the metrics tables, by metric name (metrics.json does not carry units yet);
-# a metric not listed here is shown without a unit.
+# The units of the metrics tables come from metrics.json's metric_schema. UNITS only serves the
+# output of a rovsmc that did not write metric_schema (before it was added); a metric in
+# neither is shown without a unit.
 UNITS = {"tracking_rms": "m, rad", "tracking_max": "m, rad", "convergence_time": "s",
          "observer_convergence_time": "s", "velocity_estimate_rms": "m/s, rad/s",
          "tau_total_variation": "N/s, N·m/s", "final_gain": "m/s², rad/s²",
          "final_gamma2": "N, N·m", "thrust_total_variation": "N/s",
          "command_total_variation": "N/s", "simulated_time": "s", "control_energy": "N²·s"}
 AXIS_LABEL = {"psi": "ψ"}
+
+
+def unit_text(unit):
+    """A metric_schema unit as the report prints it: 'N^2 s' -> 'N²·s', 'N m/s' -> 'N·m/s'."""
+    return re.sub(r"(?<=[A-Za-z²]) (?=[A-Za-z])", "·", unit.replace("^2", "²"))
 
 
 def pct(v):
@@ -470,9 +476,9 @@ class Report:
             scalars += [k for k in names if k not in scalars]
         return groups, scalars
 
-    @staticmethod
-    def label(key):
-        unit = UNITS.get(key)
+    def label(self, key):
+        unit = self.m.unit(key)
+        unit = UNITS.get(key) if unit is None else unit_text(unit)
         return f"`{key}`" + (f" [{unit}]" if unit else "")
 
     def metrics_tables(self):
