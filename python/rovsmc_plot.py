@@ -24,8 +24,14 @@ import sys
 
 sys.dont_write_bytecode = True   # no __pycache__ in the source tree or the install directory
 
-from rovsmc_data import EXIT_INPUT, EXIT_OK, EXIT_OUTPUT, InputError, OutputError  # noqa: E402
-from rovsmc_data import load_paper, write_text  # noqa: E402
+try:
+    from rovsmc_data import EXIT_INPUT, EXIT_OK, EXIT_OUTPUT, InputError, OutputError
+    from rovsmc_data import load_paper, write_text
+except ImportError as e:   # the script was copied without its modules
+    print(f"rovsmc_plot: error: {e}: rovsmc_data.py, rovsmc_figures.py and rovsmc_report.py "
+          "must be next to rovsmc_plot.py (cmake --install puts them in share/rovsmc)",
+          file=sys.stderr)
+    sys.exit(2)   # as for a missing numpy: the installation, not the data
 
 PROG = "rovsmc_plot"
 

@@ -16,8 +16,13 @@ import sys
 
 sys.dont_write_bytecode = True   # no __pycache__ in the source tree or the install directory
 
-from rovsmc_data import (EXIT_INPUT, EXIT_OK, EXIT_OUTPUT, InputError, OutputError,  # noqa: E402
-                         atomic_write, load_study, make_dir, study_number)
+try:
+    from rovsmc_data import (EXIT_INPUT, EXIT_OK, EXIT_OUTPUT, InputError, OutputError,
+                             atomic_write, load_study, make_dir, study_number)
+except ImportError as e:   # the script was copied without its module
+    print(f"rovsmc_study_plot.py: error: {e}: rovsmc_data.py must be next to "
+          "rovsmc_study_plot.py (cmake --install puts it in share/rovsmc)", file=sys.stderr)
+    sys.exit(2)   # as for a missing numpy: the installation, not the data
 
 try:
     import numpy as np
