@@ -327,7 +327,8 @@ class StudyRow(dict):
 
 
 def load_study(dirpath):
-    """(rows of runs.csv as dicts keyed by the header's names, summary.json) of a study."""
+    """(path of runs.csv, its header's names, its rows as dicts keyed by them, summary.json)
+    of a study."""
     path = os.path.join(dirpath, "runs.csv")
     text = _read_text(path, STUDY_HINT)
     reader = csv.DictReader(text.splitlines())
@@ -346,7 +347,7 @@ def load_study(dirpath):
         if key not in summary:
             raise InputError(f"{os.path.join(dirpath, 'summary.json')}: malformed: missing key "
                              f"{key}")
-    return path, rows, summary
+    return path, list(reader.fieldnames), rows, summary
 
 
 def study_number(path, row, column):

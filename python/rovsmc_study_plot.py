@@ -35,23 +35,38 @@ except ImportError as e:  # pragma: no cover
                      "(scripts/install-deps)\n")
     sys.exit(EXIT_INPUT)
 
-DOF = ("x", "y", "z", "psi")
-VEL = ("u", "v", "w", "r")
-
-# name, label, columns whose maximum is the metric, log scale
+# name in the figure, label, the metric (its runs.csv columns: every component), log scale
 METRICS = [
-    ("tracking_rms", "tracking RMS, max over DOF [m, rad]", [f"tracking_rms_{d}" for d in DOF], True),
-    ("tracking_max", "tracking max, max over DOF [m, rad]", [f"tracking_max_{d}" for d in DOF], True),
-    ("chattering", "chattering: TV(tau)/s, max over DOF [N/s]",
-     [f"tau_total_variation_{d}" for d in DOF], True),
+    ("tracking_rms", "tracking RMS, max over DOF [m, rad]", "tracking_rms", True),
+    ("tracking_max", "tracking max, max over DOF [m, rad]", "tracking_max", True),
+    ("chattering", "chattering: TV(tau)/s, max over DOF [N/s]", "tau_total_variation", True),
     ("velocity_estimate_rms", "velocity estimate RMS, max over DOF [m/s, rad/s]",
-     [f"velocity_estimate_rms_{d}" for d in VEL], True),
-    ("control_energy", "control energy [N^2 s]", ["control_energy"], False),
-    ("saturation_fraction", "saturation fraction", ["saturation_fraction"], False),
+     "velocity_estimate_rms", True),
+    ("control_energy", "control energy [N^2 s]", "control_energy", False),
+    ("saturation_fraction", "saturation fraction", "saturation_fraction", False),
 ]
 
 
 RUNS_CSV = "runs.csv"   # set by main to the path read, for messages
+HEADER = []             # set by main to runs.csv's column names
+
+
+def metric_columns(summary, header, name):
+    """The runs.csv columns of metric `name`, by name: from summary.json's metric_schema when
+    it is there (a scalar is the column NAME, any other NAME_COMPONENT per component), else
+    the header's columns NAME or NAME_*."""
+    for entry in summary.get("metric_schema") or []:
+        if isinstance(entry, dict) and entry.get("name") == name:
+            components = entry.get("components") or []
+            columns = [f"{name}_{c}" for c in components] if components else [name]
+            break
+    else:
+        columns = [name] if name in header else [h for h in header if h.startswith(name + "_")]
+    missing = [c for c in columns if c not in header] or ([] if columns else [name])
+    if missing:
+        raise InputError(f"{RUNS_CSV}:1: malformed header: no column '{missing[0]}' "
+                         f"(metric {name})")
+    return columns
 
 
 def metric(row, columns):
@@ -65,7 +80,8 @@ def save(fig, out):
 
 def boxplots(rows, summary, out, controllers):
     fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
-    for ax, (name, label, columns, log) in zip(axes.flat, METRICS):
+    for ax, (name, label, metric_name, log) in zip(axes.flat, METRICS):
+        columns = metric_columns(summary, HEADER, metric_name)
         data = []
         for c in controllers:
             values = [metric(r, columns) for r in rows if r["controller"] == c and r["status"] == "ok"]
@@ -93,7 +109,7 @@ def boxplots(rows, summary, out, controllers):
 
 def sweep_figure(rows, summary, out, controllers):
     keys = summary["sweep"]
-    columns = METRICS[0][2]
+    columns = metric_columns(summary, HEADER, METRICS[0][2])
 
     def grid_values(key):
         seen = []
@@ -153,7 +169,7 @@ def sweep_figure(rows, summary, out, controllers):
 
 
 def main(argv):
-    global RUNS_CSV
+    global RUNS_CSV, HEADER
     args = [a for a in argv[1:] if not a.startswith("--")]
     quiet = "--quiet" in argv
     if len(args) != 1:
@@ -161,7 +177,7 @@ def main(argv):
         return EXIT_INPUT
     directory = args[0]
     try:
-        RUNS_CSV, rows, summary = load_study(directory)
+        RUNS_CSV, HEADER, rows, summary = load_study(directory)
         controllers = list(summary["controllers"].keys())
         figures = os.path.join(directory, "figures")
         make_dir(figures)
