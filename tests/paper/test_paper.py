@@ -4,7 +4,6 @@ Run by ctest as: python3 test_paper.py ROVSMC_EXECUTABLE. Uses a shortened scena
 settling after 10 s, log rows every 10 ms) so that the six runs and 17 figures take seconds.
 """
 import json
-import math
 import os
 import re
 import shutil
