@@ -50,7 +50,9 @@ add_library(rovsmc
   src/output_file.cpp
   src/presets.cpp
   src/random.cpp
-  src/scenario.cpp
+  src/scenario_reader.cpp
+  src/scenario_tree.cpp
+  src/scenario_writer.cpp
   src/sensor.cpp
   src/signals.cpp
   src/simulation.cpp
@@ -60,6 +62,17 @@ add_library(rovsmc
   src/thrusters.cpp
   src/vehicle.cpp
 )
+# The default scenario is scenarios/paper.yaml itself, compiled in byte for byte as a raw string
+# literal (one file, not two copies); editing the file re-runs CMake.
+set(ROVSMC_PAPER_YAML ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.yaml)
+file(READ ${ROVSMC_PAPER_YAML} ROVSMC_PAPER_YAML_TEXT)
+string(FIND "${ROVSMC_PAPER_YAML_TEXT}" ")paper_yaml" _rovsmc_delimiter)
+if(NOT _rovsmc_delimiter EQUAL -1)
+  message(FATAL_ERROR "scenarios/paper.yaml contains the raw-string delimiter of src/paper_yaml.cpp.in")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ROVSMC_PAPER_YAML})
+configure_file(src/paper_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_yaml.cpp @ONLY)
+target_sources(rovsmc PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_yaml.cpp)
 add_library(rovsmc::rovsmc ALIAS rovsmc)
 target_compile_features(rovsmc PUBLIC cxx_std_20)
 target_include_directories(rovsmc PUBLIC

@@ -97,10 +97,7 @@ bool stderr_is_terminal() {
 RunRecord run_one(const Scenario& scenario, const std::string& name,
                   const ControllerParameters& controller, const ControllerSampling& sampling,
                   const std::string& csv_path, const std::string& progress_label, bool quiet) {
-  ClosedLoopParameters parameters = scenario.loop;
-  parameters.controller = controller;
-  parameters.sampling = sampling;
-  const ClosedLoop loop(parameters);
+  const ClosedLoop loop(scenario.loop_for({name, controller, sampling}));
   const auto start = std::chrono::steady_clock::now();
   CsvLog csv(csv_path, !scenario.loop.sensor.ideal());
   ProgressLog log(csv, progress_label, scenario.simulation.duration,

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "rovsmc/scenario.hpp"
 #include "study_command.hpp"
 
 namespace {
@@ -67,6 +68,10 @@ int main(int argc, char** argv) {
   CLI::App* scenario_cmd = app.add_subcommand(
       "scenario", "Print the resolved scenario as YAML (reads back with --scenario)");
   add_scenario_options(*scenario_cmd, show);
+  bool keys = false;
+  scenario_cmd->add_flag("--keys", keys,
+                         "Print every scenario key with its unit, default and allowed range as "
+                         "Markdown instead (docs/scenario-keys.md)");
 
   ScenarioSource check;
   CLI::App* check_cmd = app.add_subcommand("check", "Validate a scenario file without running it");
@@ -110,6 +115,7 @@ int main(int argc, char** argv) {
   if (*run_cmd) return run_command(run);
   if (*paper_cmd) return paper_command(paper);
   if (*plot_cmd) return plot_command(plot);
+  if (*scenario_cmd && keys) return (std::cout << rovsmc::scenario_keys_markdown(), kExitOk);
   if (*scenario_cmd) return scenario_command(show);
   if (*check_cmd) return check_command(check);
   if (*merge_cmd) return study_merge_command(merge);

@@ -40,9 +40,8 @@ inline bool check_accepted(const Scenario& scenario) {
   settings.log_interval = settings.step;
   settings.settling_time = std::min(settings.settling_time, settings.duration / 2);
   for (const NamedController& c : scenario.controllers) {
-    ClosedLoopParameters parameters = scenario.loop;
-    parameters.controller = c.parameters;
-    const ClosedLoop loop(parameters);
+    // loop_for: the controller's sampling too, so the sampled kernel is fuzzed with the rest.
+    const ClosedLoop loop(scenario.loop_for(c));
     RowText rows;
     (void)simulate(loop, scenario.initial, settings, &rows);
   }

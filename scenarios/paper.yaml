@@ -3,9 +3,10 @@
 # tracks eta_d = 0.1 sin(0.1 pi t) under the disturbance d = 0.1 sin(0.2 pi t), with a nominal
 # model 20% smaller than the plant, for the three observer-controller pairs of Table II.
 #
-# This is also the built-in default scenario (compiled into src/scenario.cpp; keep the two
-# identical, tests/test_scenario.cpp checks it). In a scenario file every key is optional and
-# takes the value below, except `controllers`: a file's controllers map replaces this set.
+# This file is also the built-in default scenario (compiled into the library when it is built)
+# and lists every key with its default (tests/test_scenario.cpp checks it against the field
+# lists; docs/scenario-keys.md has the allowed ranges). In a scenario file every key is optional
+# and takes the value below, except `controllers`: a file's controllers map replaces this set.
 # Per-DOF values (x, y, z, psi or u, v, w, r) are a number for all four or a list of four.
 # Numbers may be fractions such as 9/7. Units are SI, angles in rad unless the key says deg.
 
@@ -118,6 +119,7 @@ controllers:
       beta: 1
       k1: 0
       k2: 0
+      phi: 3/7                      # not used: k2 = 0
       gain: 3                       # K
       boundary_layer: 0
   smc:                              # SMO (eq. 62) + SMC (eq. 64)
@@ -130,5 +132,6 @@ controllers:
       beta: 1
       k1: 0
       k2: 0
+      phi: 3/7                      # not used: k2 = 0
       gain: 3
       boundary_layer: 0

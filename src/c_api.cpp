@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "number_text.hpp"
 #include "rovsmc/controller.hpp"
+#include "scenario_fields.hpp"
 
 struct rovsmc_controller {
   rovsmc::OutputFeedbackController kernel;
@@ -42,10 +44,12 @@ rovsmc::ControllerKernelParameters kernel_parameters_from_c(const rovsmc_control
     throw std::invalid_argument("rovsmc_controller_config.preset: '" + name +
                                 "' is not a preset; allowed: antsmc, ntsmc, smc");
   }
-  if (!(c.nominal_scale > 0.0) || !std::isfinite(c.nominal_scale)) {
+  // The scenario's rule for nominal_scale (scenario_fields.hpp); the kernel checks the rest.
+  const detail::Field& scale = detail::kNominalScale;
+  if (!std::isfinite(c.nominal_scale) || !scale.rule.accepts(c.nominal_scale)) {
     throw std::invalid_argument(
-        "rovsmc_controller_config.nominal_scale: " + std::to_string(c.nominal_scale) +
-        " is out of range; allowed: nominal_scale > 0");
+        "rovsmc_controller_config.nominal_scale: " + detail::shortest_text(c.nominal_scale) +
+        " is out of range; allowed: " + detail::allowed_text(scale.rule, scale.key));
   }
   const std::optional<Integrator> integrator =
       c.integrator == nullptr ? std::nullopt : integrator_named(c.integrator);

@@ -1,129 +1,112 @@
 #include "rovsmc/controller.hpp"
 
-#include <charconv>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "number_text.hpp"
+#include "scenario_fields.hpp"
 
 namespace rovsmc {
 
 namespace {
 
-std::string number_text(double v) {
-  return detail::shortest_text(v);
-}
+using detail::Field;
 
-[[noreturn]] void reject(const std::string& field, const std::string& value,
-                         const std::string& allowed) {
-  throw std::invalid_argument("ControllerKernelParameters." + field + ": " + value +
-                              " is out of range; allowed: " + allowed);
-}
-
-// Field names are `prefix` + `name` (+ "[i]" for a DOF), and every string is built only on a
-// rejection: a valid configuration is checked without allocating (the sampled simulation
-// builds its kernel inside simulate(), which allocates nothing).
-template <class Accepts>
-void check(const char* prefix, const char* name, double v, Accepts accepts, const char* allowed) {
-  if (!std::isfinite(v) || !accepts(v)) {
-    reject(std::string(prefix) + name, number_text(v), allowed);
+// The archive that checks the kernel's fields against the scenario's rules
+// (scenario_fields.hpp). Every string is built only on a rejection: a valid configuration is
+// checked without allocating (the sampled simulation builds its kernel inside simulate(), which
+// allocates nothing).
+class FieldChecker {
+ public:
+  void number(const Field& f, double v) {
+    if (!std::isfinite(v) || !f.rule.accepts(v)) reject(name(f.key), text(v), f);
   }
-}
-
-template <class Accepts>
-void check(const char* prefix, const char* name, const Vec4& v, Accepts accepts,
-           const char* allowed) {
-  for (int i = 0; i < kDof; ++i) {
-    if (!std::isfinite(v[i]) || !accepts(v[i])) {
-      reject(std::string(prefix) + name + "[" + std::to_string(i) + "]", number_text(v[i]),
-             allowed);
+  void per_dof(const Field& f, const Vec4& v) {
+    for (int i = 0; i < kDof; ++i) {
+      if (!std::isfinite(v[i]) || !f.rule.accepts(v[i])) {
+        reject(name(f.key) + "[" + std::to_string(i) + "]", text(v[i]), f);
+      }
     }
   }
-}
-
-const auto positive = [](double v) { return v > 0.0; };
-const auto non_negative = [](double v) { return v >= 0.0; };
-const auto any = [](double) { return true; };
-
-void check_gain(const char* prefix, const GainLaw& g) {
-  check(prefix, ".initial", g.initial, any, "a finite number");
-  if (g.adaptive) {
-    check(prefix, ".rate", g.rate, positive, "rate > 0 (adaptive gain)");
-    check(prefix, ".leakage", g.leakage, positive, "leakage > 0 (adaptive gain)");
+  void flag(const Field&, bool) {}
+  void integer(const Field&, std::uint64_t) {}
+  void count(const Field& f, int n) {
+    if (!f.rule.accepts(static_cast<double>(n))) reject(name(f.key), std::to_string(n), f);
   }
-}
+  void choice(const Field& f, Integrator i) {
+    if (i != Integrator::rk4 && i != Integrator::euler) {
+      fail(name(f.key), std::to_string(static_cast<int>(i)),
+           "Integrator::rk4 or Integrator::euler");
+    }
+  }
+  void gain(const Field& f, const GainLaw& g) {
+    section(f.key, [&](FieldChecker& a) {
+      a.per_dof(detail::kGainInitial, g.initial);
+      if (g.adaptive) {
+        a.per_dof(detail::kGainRate, g.rate);
+        a.per_dof(detail::kGainLeakage, g.leakage);
+      }
+    });
+  }
+  template <class Visit>
+  void section(std::string_view key, Visit&& visit) {
+    path_[depth_++] = key;
+    visit(*this);
+    --depth_;
+  }
+
+  [[noreturn]] static void fail(const std::string& field, const std::string& value,
+                                const std::string& allowed) {
+    throw std::invalid_argument("ControllerKernelParameters." + field + ": " + value +
+                                " is out of range; allowed: " + allowed);
+  }
+
+ private:
+  static std::string text(double v) { return detail::shortest_text(v); }
+  [[noreturn]] static void reject(const std::string& field, const std::string& value,
+                                  const Field& f) {
+    fail(field, value, detail::allowed_text(f.rule, f.key));
+  }
+  std::string name(std::string_view key) const {
+    std::string out;
+    for (int i = 0; i < depth_; ++i) (out += path_[static_cast<std::size_t>(i)]) += '.';
+    return out += key;
+  }
+
+  std::array<std::string_view, 4> path_{};
+  int depth_ = 0;
+};
 
 }  // namespace
 
 void validate(const ControllerKernelParameters& p) {
-  check("", "period", p.period, positive, "period > 0 [s]");
-  if (p.substeps < 1 || p.substeps > 100000) {
-    reject("substeps", std::to_string(p.substeps), "1 <= substeps <= 100000");
-  }
-  if (p.integrator != Integrator::rk4 && p.integrator != Integrator::euler) {
-    reject("integrator", std::to_string(static_cast<int>(p.integrator)),
-           "Integrator::rk4 or Integrator::euler");
-  }
+  FieldChecker checker;
+  detail::fields(checker, p);
 
-  // Nominal model: finite, inertia M0 = diag(m - X_udot, ...) positive definite.
-  const VehicleParameters& v = p.nominal_vehicle;
-  check("", "nominal_vehicle.mass", v.mass, positive, "mass > 0 [kg]");
-  check("", "nominal_vehicle.inertia_z", v.inertia_z, positive, "inertia_z > 0 [kg m^2]");
-  check("", "nominal_vehicle.weight", v.weight, non_negative, "weight >= 0 [N]");
-  check("", "nominal_vehicle.buoyancy", v.buoyancy, non_negative, "buoyancy >= 0 [N]");
-  const auto damping = [](double d) { return d <= 0.0; };
-  check("", "nominal_vehicle.linear_damping", v.linear_damping.vec(), damping,
-        "<= 0 (SNAME sign convention: D > 0)");
-  check("", "nominal_vehicle.quadratic_damping", v.quadratic_damping.vec(), damping,
-        "<= 0 (SNAME sign convention: D > 0)");
-  const Vec4 added = v.added_mass.vec();
-  check("", "nominal_vehicle.added_mass", added, any, "a finite number");
-  const Vec4 inertia = VehicleModel(v).inertia();
+  // Relations: the nominal inertia M0 = diag(m - X_udot, ...) positive definite, and the
+  // sub-step resolving the equivalent-injection filter (z_dot = -z / T_f; explicit Euler is
+  // stable for h < 2 T_f).
+  const Vec4 added = p.nominal_vehicle.added_mass.vec();
+  const Vec4 inertia = VehicleModel(p.nominal_vehicle).inertia();
   for (int i = 0; i < kDof; ++i) {
     if (!(inertia[i] > 0.0)) {
-      reject("nominal_vehicle.added_mass[" + std::to_string(i) + "]", number_text(added[i]),
-             "a value that keeps the inertia m - X_udot (I_z - N_rdot for yaw) > 0");
+      FieldChecker::fail("nominal_vehicle.added_mass[" + std::to_string(i) + "]",
+                         detail::shortest_text(added[i]),
+                         "a value that keeps the inertia m - X_udot (I_z - N_rdot for yaw) > 0");
     }
   }
-
-  const ThrusterParameters& t = p.thrusters;
-  check(
-      "", "thrusters.angle_deg", t.angle_deg, [](double a) { return a > 0.0 && a < 90.0; },
-      "0 < angle_deg < 90");
-  check("", "thrusters.lever_arm", t.lever_arm, positive, "lever_arm > 0 [m]");
-  check("", "thrusters.max_forward", t.max_forward, positive, "max_forward > 0 [N]");
-  check(
-      "", "thrusters.max_backward", t.max_backward, [](double b) { return b < 0.0; },
-      "max_backward < 0 [N]");
-  check("", "thrusters.time_constant", t.time_constant, positive, "time_constant > 0 [s]");
-
-  const ObserverParameters& o = p.controller.observer;
-  check("", "controller.observer.gamma1", o.gamma1, positive, "gamma1 > 0");
-  check_gain("controller.observer.gamma2", o.gamma2);
-  check("", "controller.observer.filter_time_constant", o.filter_time_constant, positive,
-        "filter_time_constant > 0 [s]");
-  const ControlLawParameters& l = p.controller.law;
-  check(
-      "", "controller.law.alpha", l.alpha,
-      [](double a) { return a == 1.0 || (a > 1.0 && a < 2.0); },
-      "alpha = 1 (SMC) or 1 < alpha < 2 (terminal surface)");
-  check("", "controller.law.beta", l.beta, positive, "beta > 0");
-  check("", "controller.law.k1", l.k1, non_negative, "k1 >= 0");
-  check("", "controller.law.k2", l.k2, non_negative, "k2 >= 0");
-  check(
-      "", "controller.law.phi", l.phi, [](double f) { return f > 0.0 && f < 1.0; }, "0 < phi < 1");
-  check("", "controller.law.boundary_layer", l.boundary_layer, non_negative, "boundary_layer >= 0");
-  check_gain("controller.law.gain", l.gain);
-
-  // The sub-step must resolve the equivalent-injection filter (z_dot = -z / T_f; explicit Euler is
-  // stable for h < 2 T_f).
+  const double t_f = p.controller.observer.filter_time_constant;
   const double h = p.period / p.substeps;
-  if (h > o.filter_time_constant) {
-    reject("substeps", std::to_string(p.substeps),
-           "substeps >= period / controller.observer.filter_time_constant = " +
-               number_text(p.period / o.filter_time_constant) +
-               " (the sub-step period / substeps = " + number_text(h) +
-               " s must not exceed the filter time constant)");
+  if (h > t_f) {
+    FieldChecker::fail("substeps", std::to_string(p.substeps),
+                       "substeps >= period / controller.observer.filter_time_constant = " +
+                           detail::shortest_text(p.period / t_f) +
+                           " (the sub-step period / substeps = " + detail::shortest_text(h) +
+                           " s must not exceed the filter time constant)");
   }
 }
 

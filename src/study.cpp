@@ -47,10 +47,7 @@ StudyRun run_controller(const Scenario& scenario, std::int64_t sample, const std
     return run;
   }
   try {
-    ClosedLoopParameters parameters = scenario.loop;
-    parameters.controller = c->parameters;
-    parameters.sampling = c->sampling;
-    const ClosedLoop loop(parameters);
+    const ClosedLoop loop(scenario.loop_for(*c));
     const SimulationResult result = simulate(loop, scenario.initial, scenario.simulation, sink);
     if (result.ok) {
       run.metrics = result.metrics;

@@ -24,7 +24,8 @@ add_executable(rovsmc_unit_tests
   test_simulation.cpp
   test_fuzz_inputs.cpp
 )
-target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
+target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options
+  yaml-cpp)  # yaml-cpp: test_scenario.cpp compares scenarios/paper.yaml with the field lists
 # GCC 12 reports Eigen's AVX-512 reductions (maxCoeff) as reading uninitialized lanes, a false
 # positive that -march=native exposes in these tests' Eigen expressions on AVX-512 machines
 # (ROVSMC_ARCH=native).

@@ -90,8 +90,8 @@ TEST(CApi, ErrorsAreCodesAndMessages) {
             ROVSMC_INVALID_ARGUMENT);
   EXPECT_EQ(c, nullptr);
   EXPECT_STREQ(message,
-               "ControllerKernelParameters.substeps: 0 is out of range; allowed: 1 <= substeps <= "
-               "100000");
+               "ControllerKernelParameters.substeps: 0 is out of range; allowed: an integer, 1 <= "
+               "substeps <= 100000");
 
   rovsmc_controller_config_init(&config);
   config.preset = "antsmx";

@@ -44,18 +44,16 @@ class PaperClaims : public ::testing::Test {
       }
       const Scenario scenario = default_scenario_with(overrides);
       for (const NamedController& c : scenario.controllers) {
-        ClosedLoopParameters p = scenario.loop;
-        p.controller = c.parameters;
         TracedRun& run = (*runs_)[c.name + (boundary_layer ? "_bl" : "")];
-        run.result = simulate(ClosedLoop(p), scenario.initial, scenario.simulation, &run.trace);
+        run.result = simulate(ClosedLoop(scenario.loop_for(c)), scenario.initial,
+                              scenario.simulation, &run.trace);
       }
     }
     // ANTSMC with its switching term made linear everywhere: the smooth floor of its effort.
     const Scenario floor = default_scenario_with({"controllers.antsmc.law.boundary_layer=1000"});
-    ClosedLoopParameters p = floor.loop;
-    p.controller = floor.find("antsmc")->parameters;
     TracedRun& run = (*runs_)["antsmc_floor"];
-    run.result = simulate(ClosedLoop(p), floor.initial, floor.simulation, &run.trace);
+    run.result = simulate(ClosedLoop(floor.loop_for(*floor.find("antsmc"))), floor.initial,
+                          floor.simulation, &run.trace);
   }
   static void TearDownTestSuite() { delete runs_; }
   static const TracedRun& run(const std::string& name) { return runs_->at(name); }

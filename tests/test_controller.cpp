@@ -228,8 +228,8 @@ TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
   p = {};
   p.substeps = 0;
   EXPECT_EQ(construction_error(p),
-            "ControllerKernelParameters.substeps: 0 is out of range; allowed: 1 <= substeps <= "
-            "100000");
+            "ControllerKernelParameters.substeps: 0 is out of range; allowed: an integer, 1 <= "
+            "substeps <= 100000");
   p = {};
   p.substeps = 1;  // h = 10 ms > T_f = 5 ms
   EXPECT_NE(construction_error(p).find("substeps >= period / "
@@ -244,7 +244,7 @@ TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
   p.controller.law.alpha[2] = 2.5;
   EXPECT_EQ(construction_error(p),
             "ControllerKernelParameters.controller.law.alpha[2]: 2.5 is out of range; allowed: "
-            "alpha = 1 (SMC) or 1 < alpha < 2 (terminal surface)");
+            "1 (SMC) or 1 < alpha < 2 (a terminal surface needs alpha inside (1, 2))");
   p = {};
   p.controller.law.gain.leakage[0] = 0.0;
   EXPECT_NE(construction_error(p).find("controller.law.gain.leakage[0]: 0"), std::string::npos);

@@ -4,15 +4,20 @@
 #include "rovsmc/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <bit>
 #include <cstdint>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "rovsmc/controller.hpp"
+#include "rovsmc/rovsmc_c.h"
 
 // The repository root, so that the test finds scenarios/paper.yaml from any build directory.
 #ifndef ROVSMC_SOURCE_DIR
@@ -24,14 +29,19 @@ namespace {
 
 using Overrides = std::vector<std::string>;
 
-std::string paper_yaml_path() {
+// A file of the repository, e.g. "scenarios/paper.yaml"; empty when not found.
+std::string source_path(const std::string& file) {
   for (const std::string& dir : {std::string(ROVSMC_SOURCE_DIR), std::string("."),
                                  std::string(".."), std::string("../..")}) {
     if (dir.empty()) continue;
-    std::string path = dir + "/scenarios/paper.yaml";
+    std::string path = dir + "/" + file;
     if (std::ifstream(path).good()) return path;
   }
   return "";
+}
+
+std::string paper_yaml_path() {
+  return source_path("scenarios/paper.yaml");
 }
 
 std::string read_text(const std::string& path) {
@@ -194,7 +204,126 @@ TEST(PaperScenario, FileIsTheEmbeddedDefaultText) {
   const std::string path = paper_yaml_path();
   ASSERT_FALSE(path.empty()) << "scenarios/paper.yaml not found; define ROVSMC_SOURCE_DIR";
   EXPECT_EQ(read_text(path), std::string(default_scenario_yaml()))
-      << "scenarios/paper.yaml and the text embedded in src/scenario.cpp differ";
+      << "the library was built from another scenarios/paper.yaml (re-run CMake)";
+}
+
+// Every leaf of a YAML tree as "a.b.c" (list items "a.b[2]") -> its text.
+void leaves(const YAML::Node& node, const std::string& path,
+            std::map<std::string, std::string>& out) {
+  if (node.IsMap()) {
+    for (const auto& e : node) {
+      const std::string key = e.first.as<std::string>();
+      leaves(e.second, path.empty() ? key : path + "." + key, out);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      leaves(node[i], path + "[" + std::to_string(i) + "]", out);
+    }
+  } else {
+    out[path] = node.Scalar();
+  }
+}
+
+// Two scalars that a scenario reads as the same value: equal numbers (9/7 as 9.0 / 7.0, 1.0e6
+// as 1000000) or equal text.
+bool same_value(const std::string& a, const std::string& b) {
+  const auto value = [](const std::string& text, double& out) {
+    const std::size_t slash = text.find('/');
+    char* end = nullptr;
+    out = std::strtod(text.c_str(), &end);
+    if (slash != std::string::npos && end == text.c_str() + slash) {
+      out /= std::strtod(text.c_str() + slash + 1, &end);
+    }
+    return !text.empty() && end == text.c_str() + text.size();
+  };
+  double x = 0.0, y = 0.0;
+  if (value(a, x) && value(b, y)) return x == y;
+  return a == b;
+}
+
+// The writer writes every field of the field lists with its default (the struct's in-class
+// default; a controller's preset): so scenarios/paper.yaml must hold exactly these keys with
+// these values. A key added to a list and not to paper.yaml (or the reverse) fails here.
+TEST(PaperScenario, FileHasEveryFieldWithItsDefaultAndNothingElse) {
+  const std::string path = paper_yaml_path();
+  ASSERT_FALSE(path.empty()) << "scenarios/paper.yaml not found; define ROVSMC_SOURCE_DIR";
+  std::map<std::string, std::string> paper, fields;
+  leaves(YAML::LoadFile(path), "", paper);
+  leaves(YAML::Load(to_yaml(default_scenario())), "", fields);
+  for (const auto& [key, value] : fields) {
+    const auto it = paper.find(key);
+    if (it == paper.end()) {
+      ADD_FAILURE() << key << " is a field (default " << value << ") missing from " << path;
+    } else {
+      EXPECT_TRUE(same_value(it->second, value))
+          << key << ": " << path << " has " << it->second << ", the default is " << value;
+    }
+  }
+  for (const auto& [key, value] : paper) {
+    EXPECT_TRUE(fields.count(key) == 1) << path << " has " << key << ", which is not a field";
+  }
+  EXPECT_GT(fields.size(), 80u);  // the walk found the lists
+}
+
+// docs/scenario-keys.md is generated from the field lists (`rovsmc scenario --keys`).
+TEST(PaperScenario, KeyTableInTheDocsIsCurrent) {
+  const std::string path = source_path("docs/scenario-keys.md");
+  ASSERT_FALSE(path.empty()) << "docs/scenario-keys.md not found; define ROVSMC_SOURCE_DIR";
+  EXPECT_EQ(read_text(path), scenario_keys_markdown())
+      << "docs/scenario-keys.md is stale: run `rovsmc scenario --keys > docs/scenario-keys.md`";
+  EXPECT_NE(scenario_keys_markdown().find("| `vehicle.weight` | N | 50 | weight > 0 |"),
+            std::string::npos);
+}
+
+// One rule set: a value the scenario refuses, the kernel and the C API refuse with the same
+// allowed range (the scenario once required weight > 0 where the kernel took weight >= 0).
+TEST(PaperScenario, EveryEntryPointUsesTheSameRules) {
+  const auto kernel_error = [](const ControllerKernelParameters& p) -> std::string {
+    try {
+      validate(p);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  ControllerKernelParameters p;
+  p.nominal_vehicle.weight = 0.0;  // W = m g > 0 for a vehicle with mass
+  EXPECT_EQ(kernel_error(p),
+            "ControllerKernelParameters.nominal_vehicle.weight: 0 is out of range; allowed: "
+            "weight > 0");
+  EXPECT_EQ(error_of([] { parse_scenario("nominal_vehicle: {weight: 0}\n", "x.yaml"); }),
+            "x.yaml:1:27: nominal_vehicle.weight: 0 is out of range; allowed: weight > 0");
+  p = {};
+  p.nominal_vehicle.buoyancy = 0.0;
+  EXPECT_NE(kernel_error(p).find("allowed: buoyancy > 0"), std::string::npos);
+  p = {};
+  p.nominal_vehicle.linear_damping.heave = 1.0;
+  EXPECT_NE(kernel_error(p).find("nominal_vehicle.linear_damping.Z_w: 1 is out of range; "
+                                 "allowed: Z_w <= 0 (D(nu) is minus"),
+            std::string::npos);
+  p = {};
+  p.controller.law.gain = GainLaw::fixed(Vec4(1.0, -1.0, 1.0, 1.0));  // K >= 0, as in a file
+  EXPECT_EQ(kernel_error(p),
+            "ControllerKernelParameters.controller.law.gain.initial[1]: -1 is out of range; "
+            "allowed: initial >= 0");
+  p = {};
+  p.controller.observer.gamma2.rate[3] = 0.0;
+  EXPECT_EQ(kernel_error(p),
+            "ControllerKernelParameters.controller.observer.gamma2.rate[3]: 0 is out of range; "
+            "allowed: rate > 0");
+
+  rovsmc_controller_config config;
+  rovsmc_controller_config_init(&config);
+  config.nominal_scale = 0.0;
+  rovsmc_controller* c = nullptr;
+  char message[256];
+  EXPECT_EQ(rovsmc_controller_create(&config, &c, message, sizeof message),
+            ROVSMC_INVALID_ARGUMENT);
+  EXPECT_STREQ(message,
+               "rovsmc_controller_config.nominal_scale: 0 is out of range; allowed: "
+               "nominal_scale > 0");
+  EXPECT_TRUE(contains(error_of([] { parse_scenario("nominal_scale: 0\n", "x.yaml"); }),
+                       "nominal_scale: 0 is out of range; allowed: nominal_scale > 0"));
 }
 
 TEST(PaperScenario, FileAndEmbeddedTextParseToTheDefault) {

@@ -4,8 +4,11 @@
 // overridden from the command line (--set KEY.PATH=VALUE), validated completely, and written back
 // resolved.
 //
-// scenarios/paper.yaml documents the schema; the same text is compiled into the library as
-// the default scenario (default_scenario_yaml()).
+// scenarios/paper.yaml lists every key with its default and is compiled into the library at
+// build time as the default scenario (default_scenario_yaml()); docs/scenario-keys.md
+// (scenario_keys_markdown(), `rovsmc scenario --keys`) gives every key's unit and allowed range.
+// Each parameter struct's keys, units and ranges are declared once, in src/scenario_fields.hpp,
+// which drives the reader, the writer, the kernel's validate() and that table.
 #pragma once
 
 #include <cstddef>
@@ -33,14 +36,18 @@ struct NamedController {
 struct Scenario {
   SimulationSettings simulation;
   /// Plant, nominal model, thrusters, reference, disturbance and sensor (validated against
-  /// `simulation.step`). `loop.controller` is unused here: each run takes its controller from
-  /// `controllers`.
+  /// `simulation.step`). Its `controller` and `sampling` are not the scenario's: a run takes
+  /// them from one of `controllers`, through loop_for().
   ClosedLoopParameters loop;
   InitialConditions initial;
   std::vector<NamedController> controllers;  ///< in file order, at least one
 
   /// The controller called `name`, or nullptr.
   const NamedController* find(std::string_view name) const;
+
+  /// The closed loop of one run: `loop` with the parameters and sampling of `controller`
+  /// (usually one of `controllers`). The one way to build a run from a scenario.
+  ClosedLoopParameters loop_for(const NamedController& controller) const;
 };
 
 /// A scenario that cannot be read, parsed or validated, or a malformed override. The message
@@ -105,7 +112,12 @@ Scenario default_scenario_with(const std::vector<std::string>& overrides,
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 
 /// The scenario as YAML with every key explicit and every double in shortest round-trip form:
-/// parse_scenario(to_yaml(s), ...) reproduces `s` bit for bit (`loop.controller` excepted).
+/// parse_scenario(to_yaml(s), ...) reproduces `s` bit for bit (`loop.controller` and
+/// `loop.sampling` excepted: they are not the scenario's).
 std::string to_yaml(const Scenario& scenario);
+
+/// docs/scenario-keys.md: a Markdown table of every scenario key with its unit, default and
+/// allowed range, generated from the same field lists as the reader and the writer.
+std::string scenario_keys_markdown();
 
 }  // namespace rovsmc

@@ -7,9 +7,7 @@
 int main() {
   const rovsmc::Scenario scenario =
       rovsmc::default_scenario_with({"simulation.duration=1", "simulation.settling_time=0.5"});
-  rovsmc::ClosedLoopParameters parameters = scenario.loop;
-  parameters.controller = scenario.find("antsmc")->parameters;
-  const rovsmc::ClosedLoop loop(parameters);
+  const rovsmc::ClosedLoop loop(scenario.loop_for(*scenario.find("antsmc")));
   const rovsmc::SimulationResult result =
       rovsmc::simulate(loop, scenario.initial, scenario.simulation);
   std::printf("ok=%d x=%.6f\n", result.ok ? 1 : 0, result.final_state.eta()[0]);

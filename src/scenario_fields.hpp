@@ -1,0 +1,275 @@
+// The scenario schema, internal (not installed): every parameter struct a scenario holds lists
+// its fields once here -- YAML key, unit, allowed range (with its message) and meaning; the
+// default is the struct's in-class default -- in the spirit of Drake's Serialize(Archive*).
+// One list drives reading (scenario_reader.cpp), writing (scenario_writer.cpp), the unknown-key
+// did-you-mean, the kernel's and the C API's validation (controller.cpp, c_api.cpp) and
+// docs/scenario-keys.md (`rovsmc scenario --keys`).
+//
+// `fields(archive, parameters)` calls, in file order, one archive operation per field:
+//   number(Field, double&)            a scalar            per_dof(Field, Vec4&)  x, y, z, psi
+//   flag(Field, bool&)                true or false       integer(Field, uint64&)  the seed
+//   count(Field, int&)                substeps            choice(Field, Integrator&)
+//   gain(Field, GainLaw&)             fixed or adaptive   section(key, visit)    a sub-map
+// `parameters` is const for the archives that only look (writer, validator, documentation).
+// Adding a scalar key is one line in the struct's list (and its line in scenarios/paper.yaml).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "rovsmc/closed_loop.hpp"
+#include "rovsmc/controller.hpp"
+#include "rovsmc/scenario.hpp"
+#include "scenario_tree.hpp"
+
+namespace rovsmc::detail {
+
+// ---------------------------------------------------------------------------------------------
+// Allowed ranges: the one rule set of every entry point.
+
+inline constexpr Rule kAnyFinite{[](double) { return true; }, ""};
+inline constexpr Rule kPositive{[](double v) { return v > 0.0; }, "{} > 0"};
+inline constexpr Rule kNonNegative{[](double v) { return v >= 0.0; }, "{} >= 0"};
+inline constexpr Rule kNegative{[](double v) { return v < 0.0; }, "{} < 0"};
+inline constexpr Rule kDamping{[](double v) { return v <= 0.0; },
+                               "{} <= 0 (D(nu) is minus the damping derivatives and must be >= 0: "
+                               "water dissipates energy, Property 1)"};
+inline constexpr Rule kAlpha{
+    [](double v) { return v == 1.0 || (v > 1.0 && v < 2.0); },
+    "1 (SMC) or 1 < alpha < 2 (a terminal surface needs alpha inside (1, 2))"};
+inline constexpr Rule kPhi{[](double v) { return v > 0.0 && v < 1.0; }, "0 < phi < 1"};
+inline constexpr Rule kSubsteps{
+    [](double v) { return v >= 1.0 && v <= 100000.0 && v == std::floor(v); },
+    "an integer, 1 <= substeps <= 100000"};
+inline constexpr Rule kAngle{[](double v) { return v > 0.0 && v < 90.0; }, "0 < angle_deg < 90"};
+inline constexpr Rule kSeed{[](double) { return true; },
+                            "an integer 0 <= seed <= 18446744073709551615"};
+inline constexpr Rule kIntegratorName{[](double) { return true; }, "rk4 or euler"};
+
+/// One field: its YAML key, unit ("" for a pure number), allowed range and meaning.
+struct Field {
+  std::string_view key;
+  std::string_view unit;
+  Rule rule;
+  std::string_view meaning;
+};
+
+/// `S` is `T` or `const T`: one list serves the archives that write and those that look.
+template <class S, class T>
+concept either = std::same_as<std::remove_const_t<S>, T>;
+
+/// The keys a list declares, in order (for the unknown-key check and its did-you-mean).
+class KeyList {
+ public:
+  std::vector<std::string_view> keys;
+
+  void number(const Field& f, const auto&) { keys.push_back(f.key); }
+  void per_dof(const Field& f, const auto&) { keys.push_back(f.key); }
+  void flag(const Field& f, const auto&) { keys.push_back(f.key); }
+  void integer(const Field& f, const auto&) { keys.push_back(f.key); }
+  void count(const Field& f, const auto&) { keys.push_back(f.key); }
+  void choice(const Field& f, const auto&) { keys.push_back(f.key); }
+  void gain(const Field& f, const auto&) { keys.push_back(f.key); }
+  void section(std::string_view key, const auto&) { keys.push_back(key); }
+  void nominal_vehicle(std::string_view key, const auto&) { keys.push_back(key); }
+  void controllers(std::string_view key, const auto&) { keys.push_back(key); }
+};
+
+/// The keys of the fields `visit` visits: keys_of([&](auto& a) { fields(a, value); }).
+template <class Visit>
+std::vector<std::string_view> keys_of(Visit&& visit) {
+  KeyList list;
+  visit(list);
+  return std::move(list.keys);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The lists, in file order.
+
+template <class A, either<SimulationSettings> S>
+void fields(A& a, S& s) {
+  a.number({"duration", "s", kPositive, "length of the run"}, s.duration);
+  a.number({"step", "s", kPositive, "fixed RK4 step (Section IV)"}, s.step);
+  a.number({"log_interval", "s", kPositive, "time between log rows, a multiple of step"},
+           s.log_interval);
+  a.number({"settling_time", "s", kNonNegative, "metrics after this time count as steady state"},
+           s.settling_time);
+  a.number({"convergence_band", "m, rad", kPositive, "|eta - eta_d| band for convergence time"},
+           s.convergence_band);
+  a.number({"observer_convergence_band", "m, rad", kPositive, "|eta - eta_hat| band"},
+           s.observer_convergence_band);
+  a.number({"divergence_limit", "", kPositive, "a state component beyond this stops the run"},
+           s.divergence_limit);
+}
+
+/// The keys and range of one Derivatives4 block (surge, sway, heave, yaw).
+struct DerivativeKeys {
+  std::array<std::string_view, kDof> names;
+  std::string_view unit;
+  Rule rule;
+  std::string_view meaning;
+};
+
+inline constexpr DerivativeKeys kAddedMass{
+    {"X_udot", "Y_vdot", "Z_wdot", "N_rdot"},
+    "kg; N_rdot kg m^2",
+    kAnyFinite,  // either sign: only M = m - X_udot, ... > 0 matters (a relation)
+    "added mass"};
+inline constexpr DerivativeKeys kLinearDamping{
+    {"X_u", "Y_v", "Z_w", "N_r"}, "kg/s; N_r kg m^2/(s rad)", kDamping, "linear damping"};
+inline constexpr DerivativeKeys kQuadraticDamping{
+    {"X_uu", "Y_vv", "Z_ww", "N_rr"}, "kg/m; N_rr kg m^2/rad^2", kDamping, "quadratic damping"};
+
+template <class A, either<Derivatives4> D>
+void fields(A& a, D& d, const DerivativeKeys& k) {
+  a.number({k.names[0], k.unit, k.rule, k.meaning}, d.surge);
+  a.number({k.names[1], k.unit, k.rule, k.meaning}, d.sway);
+  a.number({k.names[2], k.unit, k.rule, k.meaning}, d.heave);
+  a.number({k.names[3], k.unit, k.rule, k.meaning}, d.yaw);
+}
+
+// The plant (`vehicle`) and the nominal model (`nominal_vehicle`) take the same keys and ranges.
+template <class A, either<VehicleParameters> V>
+void fields(A& a, V& v) {
+  a.number({"mass", "kg", kPositive, "m"}, v.mass);
+  a.number({"weight", "N", kPositive, "W = m g"}, v.weight);
+  a.number({"buoyancy", "N", kPositive, "W_B"}, v.buoyancy);
+  a.number({"inertia_z", "kg m^2", kPositive, "I_z"}, v.inertia_z);
+  a.section("added_mass", [&](auto& s) { fields(s, v.added_mass, kAddedMass); });
+  a.section("linear_damping", [&](auto& s) { fields(s, v.linear_damping, kLinearDamping); });
+  a.section("quadratic_damping",
+            [&](auto& s) { fields(s, v.quadratic_damping, kQuadraticDamping); });
+}
+
+template <class A, either<ThrusterParameters> T>
+void fields(A& a, T& t) {
+  a.number({"angle_deg", "deg", kAngle, "a, horizontal thrusters to the surge axis"}, t.angle_deg);
+  a.number({"lever_arm", "m", kPositive, "L, yaw moment arm"}, t.lever_arm);
+  a.number({"max_forward", "N", kPositive, "tau_fmax"}, t.max_forward);
+  a.number({"max_backward", "N", kNegative, "tau_bmax"}, t.max_backward);
+  a.number({"time_constant", "s", kPositive, "propeller lag T_thr (Section IV)"}, t.time_constant);
+  a.flag({"saturate", "", kAnyFinite, "clamp each command to [max_backward, max_forward]"},
+         t.saturate);
+}
+
+// `unit`: of the signal (the reference [m, rad], the disturbance [N, N m]).
+template <class A, either<SineParameters> S>
+void fields(A& a, S& s, std::string_view unit) {
+  a.per_dof({"amplitude", unit, kAnyFinite, "offset + amplitude sin(2 pi frequency_hz t + phase)"},
+            s.amplitude);
+  a.per_dof({"frequency_hz", "Hz", kNonNegative, ""}, s.frequency_hz);
+  a.per_dof({"phase", "rad", kAnyFinite, ""}, s.phase);
+  a.per_dof({"offset", unit, kAnyFinite, ""}, s.offset);
+}
+
+template <class A, either<InitialConditions> I>
+void fields(A& a, I& s) {
+  a.per_dof({"eta", "m, rad", kAnyFinite, "earth-fixed position eta(0)"}, s.eta);
+  a.per_dof({"nu", "m/s, rad/s", kAnyFinite, "body-fixed velocity nu(0)"}, s.nu);
+  a.per_dof({"eta_hat", "m, rad", kAnyFinite, "observer's estimate eta_hat(0)"}, s.eta_hat);
+  a.per_dof({"nu_hat", "m/s, rad/s", kAnyFinite, "observer's estimate nu_hat(0)"}, s.nu_hat);
+}
+
+// Relations with the plant step are sensor_problem()'s (sensor.hpp).
+template <class A, either<SensorParameters> S>
+void fields(A& a, S& s) {
+  a.per_dof({"noise_std", "m, rad", kNonNegative, "white Gaussian noise per sample, std"},
+            s.noise_std);
+  a.per_dof({"bias", "m, rad", kAnyFinite, "constant offset"}, s.bias);
+  a.per_dof({"quantization", "m, rad", kNonNegative, "resolution; 0: none"}, s.quantization);
+  a.number({"rate_hz", "Hz", kNonNegative, "samples per second, 1 / (n step); 0: every step"},
+           s.rate_hz);
+  a.number({"latency", "s", kNonNegative, "from sampling to delivery, a multiple of step"},
+           s.latency);
+  a.integer({"seed", "", kSeed, "of the noise"}, s.seed);
+}
+
+// A gain (observer.gamma2, law.gain) is a number or a list (fixed) or a map of these keys:
+// k_dot = rate (-leakage k + |s|) from k(0) = initial.
+inline constexpr Field kGainAdaptive{"adaptive", "", kAnyFinite, "adapted (true) or fixed"};
+inline constexpr Field kGainRate{"rate", "", kPositive, "p, adaptation rate (adaptive only)"};
+inline constexpr Field kGainLeakage{"leakage", "", kPositive, "eps, leakage (adaptive only)"};
+inline constexpr Field kGainInitial{"initial", "", kNonNegative, "k(0); a fixed gain's value"};
+inline constexpr Field kGainValue{"value", "", kNonNegative, "a fixed gain's value"};
+
+template <class A, either<ObserverParameters> O>
+void fields(A& a, O& o) {
+  a.per_dof({"gamma1", "m/s, rad/s", kPositive, "position injection gain"}, o.gamma1);
+  a.gain({"gamma2", "N, N m", kNonNegative, "velocity injection gain"}, o.gamma2);
+  a.number({"filter_time_constant", "s", kPositive,
+            "equivalent-injection low-pass T_f, not in the paper"},
+           o.filter_time_constant);
+}
+
+template <class A, either<ControlLawParameters> L>
+void fields(A& a, L& l) {
+  a.per_dof({"alpha", "", kAlpha, "surface exponent (9/7: NTSMC, 1: SMC)"}, l.alpha);
+  a.per_dof({"beta", "", kPositive, "surface weight"}, l.beta);
+  a.per_dof({"k1", "", kNonNegative, "linear reaching gain"}, l.k1);
+  a.per_dof({"k2", "", kNonNegative, "power reaching gain"}, l.k2);
+  a.per_dof({"phi", "", kPhi, "power reaching exponent"}, l.phi);
+  a.per_dof({"boundary_layer", "", kNonNegative, "Delta of eq. (65); 0 switches with sgn(s)"},
+            l.boundary_layer);
+  a.gain({"gain", "m/s^2, rad/s^2", kNonNegative, "switching gain K"}, l.gain);
+}
+
+template <class A, either<ControllerParameters> C>
+void fields(A& a, C& c) {
+  a.section("observer", [&](auto& s) { fields(s, c.observer); });
+  a.section("law", [&](auto& s) { fields(s, c.law); });
+}
+
+// A scenario's controller runs continuously unless it has rate_hz; substeps 0 is "period /
+// simulation.step" (ControllerSampling::resolved_substeps).
+inline constexpr Field kSamplingRate{"rate_hz", "Hz", kPositive,
+                                     "sampled at this rate, the command held between samples"};
+inline constexpr Field kSamplingSubsteps{"substeps", "", kSubsteps,
+                                         "kernel sub-steps per period (only with rate_hz)"};
+inline constexpr Field kSamplingIntegrator{"integrator", "", kIntegratorName,
+                                           "the kernel's sub-step method (only with rate_hz)"};
+
+template <class A, either<ControllerSampling> S>
+void fields(A& a, S& s) {
+  a.number(kSamplingRate, s.rate_hz);
+  a.count(kSamplingSubsteps, s.substeps);
+  a.choice(kSamplingIntegrator, s.integrator);
+}
+
+/// The top-level scalar of a scenario: the nominal model is nominal_scale x vehicle.
+inline constexpr Field kNominalScale{"nominal_scale", "", kPositive,
+                                     "nominal model = nominal_scale x vehicle (Section IV: 0.8)"};
+
+/// The whole scenario: its sections, the nominal model (nominal_vehicle, the keys of `vehicle`,
+/// or nominal_scale) and the controllers map (each: preset, fields(ControllerParameters) and
+/// fields(ControllerSampling)).
+template <class A, either<Scenario> S>
+void fields(A& a, S& s) {
+  a.section("simulation", [&](auto& x) { fields(x, s.simulation); });
+  a.section("vehicle", [&](auto& x) { fields(x, s.loop.plant); });
+  a.section("thrusters", [&](auto& x) { fields(x, s.loop.thrusters); });
+  a.number(kNominalScale, s.loop.nominal_scale);
+  a.nominal_vehicle("nominal_vehicle", s.loop);
+  a.section("reference", [&](auto& x) { fields(x, s.loop.reference, "m, rad"); });
+  a.section("disturbance", [&](auto& x) { fields(x, s.loop.disturbance, "N, N m"); });
+  a.section("initial", [&](auto& x) { fields(x, s.initial); });
+  a.section("sensor", [&](auto& x) { fields(x, s.loop.sensor); });
+  a.controllers("controllers", s.controllers);
+}
+
+/// The deployable kernel (controller.hpp), checked by validate() with the same rules.
+template <class A, either<ControllerKernelParameters> K>
+void fields(A& a, K& k) {
+  a.section("nominal_vehicle", [&](auto& s) { fields(s, k.nominal_vehicle); });
+  a.section("thrusters", [&](auto& s) { fields(s, k.thrusters); });
+  a.section("controller", [&](auto& s) { fields(s, k.controller); });
+  a.number({"period", "s", {[](double v) { return v > 0.0; }, "period > 0 [s]"}, "T"}, k.period);
+  a.count({"substeps", "", kSubsteps, "N"}, k.substeps);
+  a.choice({"integrator", "", kIntegratorName, ""}, k.integrator);
+}
+
+}  // namespace rovsmc::detail

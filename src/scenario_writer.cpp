@@ -1,0 +1,204 @@
+// The scenario writer: to_yaml (every key explicit) and the table of keys of
+// docs/scenario-keys.md, both driven by the field lists (scenario_fields.hpp).
+#include <bit>
+#include <cstdint>
+#include <string>
+
+#include "rovsmc/scenario.hpp"
+#include "scenario_fields.hpp"
+#include "scenario_tree.hpp"
+
+namespace rovsmc {
+
+namespace {
+
+using namespace detail;
+
+bool all_equal(const Vec4& v) {
+  // Bitwise, so that -0 and 0 stay distinct through a round trip.
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  return bits(v[0]) == bits(v[1]) && bits(v[0]) == bits(v[2]) && bits(v[0]) == bits(v[3]);
+}
+
+std::string yaml_vec4(const Vec4& v) {
+  if (all_equal(v)) return number_text(v[0]);
+  return "[" + number_text(v[0]) + ", " + number_text(v[1]) + ", " + number_text(v[2]) + ", " +
+         number_text(v[3]) + "]";
+}
+
+std::string yaml_gain(const GainLaw& g) {
+  if (!g.adaptive) return yaml_vec4(g.initial);
+  return "{" + std::string(kGainAdaptive.key) + ": true, " + std::string(kGainRate.key) + ": " +
+         yaml_vec4(g.rate) + ", " + std::string(kGainLeakage.key) + ": " + yaml_vec4(g.leakage) +
+         ", " + std::string(kGainInitial.key) + ": " + yaml_vec4(g.initial) + "}";
+}
+
+std::string yaml_key(std::string_view name) {
+  // Names are [A-Za-z0-9_-]+; quote those YAML would not read back as the same plain string.
+  if (name.front() == '-' || name == "null" || name == "Null" || name == "NULL") {
+    return "\"" + std::string(name) + "\"";
+  }
+  return std::string(name);
+}
+
+// The archive that writes the fields as block YAML, one `key: value` line each.
+class FieldWriter {
+ public:
+  FieldWriter(std::string& out, int indent, double step)
+      : out_(out), indent_(indent), step_(step) {}
+
+  void number(const Field& f, double v) { line(f.key, number_text(v)); }
+  void per_dof(const Field& f, const Vec4& v) { line(f.key, yaml_vec4(v)); }
+  void flag(const Field& f, bool v) { line(f.key, v ? "true" : "false"); }
+  void integer(const Field& f, std::uint64_t v) { line(f.key, std::to_string(v)); }
+  void count(const Field& f, int v) { line(f.key, std::to_string(v)); }
+  void choice(const Field& f, Integrator v) { line(f.key, name(v)); }
+  void gain(const Field& f, const GainLaw& g) { line(f.key, yaml_gain(g)); }
+  template <class Visit>
+  void section(std::string_view key, Visit&& visit) {
+    line(key);
+    FieldWriter sub(out_, indent_ + 1, step_);
+    visit(sub);
+  }
+  void nominal_vehicle(std::string_view key, const ClosedLoopParameters& loop) {
+    if (!loop.nominal_vehicle) return;
+    comment("The observer/controller model (nominal_scale is not used):");
+    section(key, [&](auto& a) { fields(a, *loop.nominal_vehicle); });
+  }
+  void controllers(std::string_view key, const std::vector<NamedController>& list) {
+    line(key);
+    for (const NamedController& c : list) {
+      line(yaml_key(c.name), {}, 1);
+      FieldWriter sub(out_, indent_ + 2, step_);
+      fields(sub, c.parameters);
+      if (c.sampling.sampled()) {  // continuous controllers have no rate_hz key
+        ControllerSampling resolved = c.sampling;
+        resolved.substeps = c.sampling.resolved_substeps(step_);
+        fields(sub, resolved);
+      }
+    }
+  }
+  void comment(std::string_view text) {
+    out_ += "# ";
+    out_ += text;
+    out_ += '\n';
+  }
+
+ private:
+  void line(std::string_view key, std::string_view value = {}, int deeper = 0) {
+    out_.append(static_cast<std::size_t>(indent_ + deeper) * 2, ' ');
+    out_ += key;
+    out_ += ':';
+    if (!value.empty()) {
+      out_ += ' ';
+      out_ += value;
+    }
+    out_ += '\n';
+  }
+
+  std::string& out_;
+  int indent_;
+  double step_;  // simulation.step, for a sampled controller's resolved substeps
+};
+
+// The archive that writes one Markdown table row per key: key, unit, default, allowed.
+class KeyTable {
+ public:
+  KeyTable(std::string& out, std::string prefix, bool from_preset)
+      : out_(out), prefix_(std::move(prefix)), from_preset_(from_preset) {}
+
+  // A default outside the allowed range (a sampled controller's rate_hz) means "not given".
+  void number(const Field& f, double v) {
+    row(f, f.rule.accepts(v) ? number_text(v) : "absent", range(f));
+  }
+  void per_dof(const Field& f, const Vec4& v) { row(f, yaml_vec4(v), range(f) + ", per DOF"); }
+  void flag(const Field& f, bool v) { row(f, v ? "true" : "false", "true or false"); }
+  void integer(const Field& f, std::uint64_t v) { row(f, std::to_string(v), range(f)); }
+  void count(const Field& f, int v) {
+    row(f, v == 0 ? "period / step" : std::to_string(v), range(f));
+  }
+  void choice(const Field& f, Integrator v) { row(f, name(v), range(f)); }
+  void gain(const Field& f, const GainLaw& g) {
+    row(f, yaml_gain(g), range(f) + ", per DOF (fixed), or a map of the keys below");
+    KeyTable sub(out_, join(prefix_, f.key), from_preset_);
+    sub.flag(kGainAdaptive, g.adaptive);
+    sub.per_dof(kGainRate, g.rate);
+    sub.per_dof(kGainLeakage, g.leakage);
+    sub.per_dof(kGainInitial, g.initial);
+    sub.per_dof(kGainValue, g.initial);
+  }
+  template <class Visit>
+  void section(std::string_view key, Visit&& visit) {
+    KeyTable sub(out_, join(prefix_, key), from_preset_);
+    visit(sub);
+  }
+  void nominal_vehicle(std::string_view key, const ClosedLoopParameters&) {
+    out_ += "| `" + join(prefix_, key) +
+            ".*` | | nominal_scale x vehicle | the keys of `vehicle` | the nominal model itself "
+            "(then nominal_scale stays at its default) |\n";
+  }
+  void controllers(std::string_view key, const std::vector<NamedController>& list) {
+    const std::string prefix = join(prefix_, key) + ".NAME";
+    out_ += "| `" + prefix + ".preset` | | NAME | antsmc, ntsmc or smc | " +
+            "the preset that gives the missing keys |\n";
+    KeyTable sub(out_, prefix, true);
+    fields(sub, list.front().parameters);
+    KeyTable sampling(out_, prefix, false);
+    const ControllerSampling continuous;
+    fields(sampling, continuous);
+  }
+
+ private:
+  // Markdown table cells cannot hold a bare '|'.
+  static std::string cell(std::string_view text) {
+    std::string out;
+    for (char c : text) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  }
+  static std::string range(const Field& f) {
+    const std::string allowed = allowed_text(f.rule, f.key);
+    return allowed.empty() ? "any finite number" : allowed;
+  }
+  void row(const Field& f, const std::string& value, const std::string& allowed) {
+    out_ += "| `" + join(prefix_, f.key) + "` | " + std::string(f.unit) + " | " +
+            (from_preset_ ? "preset" : value) + " | " + allowed + " | " + cell(f.meaning) + " |\n";
+  }
+
+  std::string& out_;
+  std::string prefix_;
+  bool from_preset_;
+};
+
+}  // namespace
+
+std::string to_yaml(const Scenario& s) {
+  std::string out;
+  FieldWriter writer(out, 0, s.simulation.step);
+  writer.comment(
+      "Resolved rovsmc scenario: every key explicit, numbers in shortest round-trip form.");
+  fields(writer, s);
+  return out;
+}
+
+std::string scenario_keys_markdown() {
+  std::string out =
+      "# Scenario keys\n\n"
+      "Generated by `rovsmc scenario --keys` from the field lists in src/scenario_fields.hpp; "
+      "do not edit\n(tests/test_scenario.cpp fails when this file is stale). Every key is "
+      "optional and takes the\ndefault shown, which is also the value in scenarios/paper.yaml. "
+      "Per-DOF values are one number\nfor all four DOF or a list of four; numbers may be "
+      "fractions such as 9/7. A controller's\nobserver and law keys default to its preset's "
+      "values (Table II). Relations between keys\n(step <= duration, multiples of the step, "
+      "a positive-definite inertia, ...) are checked\nafter the keys; see README.md.\n\n"
+      "| key | unit | default | allowed | meaning |\n"
+      "|---|---|---|---|---|\n";
+  KeyTable table(out, "", false);
+  const Scenario defaults = default_scenario();
+  fields(table, defaults);
+  return out;
+}
+
+}  // namespace rovsmc
