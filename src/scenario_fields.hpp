@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -50,6 +51,12 @@ inline constexpr Rule kAngle{[](double v) { return v > 0.0 && v < 90.0; }, "0 < 
 inline constexpr Rule kSeed{[](double) { return true; },
                             "an integer 0 <= seed <= 18446744073709551615"};
 inline constexpr Rule kIntegratorName{[](double) { return true; }, "rk4 or euler"};
+
+/// True when the four DOF hold the same bits (-0 and 0 differ): written as one number.
+inline bool same_on_every_dof(const Vec4& v) {
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  return bits(v[0]) == bits(v[1]) && bits(v[0]) == bits(v[2]) && bits(v[0]) == bits(v[3]);
+}
 
 /// One field: its YAML key, unit ("" for a pure number), allowed range and meaning.
 struct Field {

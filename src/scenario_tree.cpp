@@ -251,7 +251,7 @@ Documents load_documents(std::string_view text, std::string_view source) {
 }  // namespace
 
 Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind,
-               std::string_view what, std::string_view top_keys) {
+               const DocumentNames& names) {
   if (text.size() > kMaxScenarioBytes) fail_too_large(source, text.size());
   Documents documents;
   try {
@@ -271,8 +271,10 @@ Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind
       const std::string line = std::to_string(e.mark.line + 1);
       const std::string column = std::to_string(e.mark.column + 1);
       where += ":" + line + ":" + column;
-      throw ScenarioError(
-          message(where, "", "invalid YAML at line " + line + ", column " + column + ": " + e.msg));
+      const std::string problem = names.syntax.empty()
+                                      ? "invalid YAML at line " + line + ", column " + column
+                                      : std::string(names.syntax);
+      throw ScenarioError(message(where, "", problem + ": " + e.msg));
     }
     throw ScenarioError(message(where, "", "invalid YAML: " + e.msg));
   }
@@ -282,14 +284,15 @@ Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind
   if (kind == Origin::Kind::kFile) top.line = top.column = 1;
   if (documents.count == 0) return Tree{Tree::Kind::kNull, top, {}, {}, {}};
   if (documents.count > 1) {
-    fail(from.at(documents.second, top), source, "",
-         std::string(what) + " is one YAML document, found " + std::to_string(documents.count));
+    fail(
+        from.at(documents.second, top), source, "",
+        std::string(names.one) + " is one YAML document, found " + std::to_string(documents.count));
   }
   DocumentBudget budget;
   Tree root = convert(documents.first, from, top, "", budget);
   if (root.kind != Tree::Kind::kMap && root.kind != Tree::Kind::kNull) {
     fail(root.origin, source, "",
-         "expected a map of " + std::string(top_keys) + ", found " + describe(root));
+         "expected a map of " + std::string(names.top_map) + ", found " + describe(root));
   }
   return root;
 }

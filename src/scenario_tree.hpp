@@ -66,12 +66,18 @@ std::string location(const Origin& origin, std::string_view source);
                        std::string_view problem, std::string_view allowed = {});
 [[noreturn]] void fail_too_large(std::string_view what, std::size_t bytes);
 
+/// How messages name a document: a scenario (the default) or a study file.
+struct DocumentNames {
+  std::string_view one = "a scenario";  ///< "... is one YAML document"
+  std::string_view top_map = "sections (simulation, vehicle, thrusters, ...)";
+  /// A syntax error: "invalid YAML at line L, column C: ..." when empty, else "SYNTAX: ...".
+  std::string_view syntax = {};
+};
+
 /// One YAML document within the input limits (kMaxScenarioBytes, kMaxScenarioNesting,
-/// kMaxScenarioValues); null for an empty document. `what` names the document in messages ("a
-/// scenario", "a study file"); `top_keys` describes what the top map holds.
+/// kMaxScenarioValues); null for an empty document.
 Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind,
-               std::string_view what = "a scenario",
-               std::string_view top_keys = "sections (simulation, vehicle, thrusters, ...)");
+               const DocumentNames& names = {});
 
 /// Applies `KEY.PATH=VALUE` to `root`, creating missing maps on the way. A key under
 /// `controllers` of a tree without one seeds the default controllers first when

@@ -14,14 +14,8 @@ namespace {
 
 using namespace detail;
 
-bool all_equal(const Vec4& v) {
-  // Bitwise, so that -0 and 0 stay distinct through a round trip.
-  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
-  return bits(v[0]) == bits(v[1]) && bits(v[0]) == bits(v[2]) && bits(v[0]) == bits(v[3]);
-}
-
 std::string yaml_vec4(const Vec4& v) {
-  if (all_equal(v)) return number_text(v[0]);
+  if (same_on_every_dof(v)) return number_text(v[0]);
   return "[" + number_text(v[0]) + ", " + number_text(v[1]) + ", " + number_text(v[2]) + ", " +
          number_text(v[3]) + "]";
 }

@@ -1,8 +1,9 @@
 // The study specification: the study file read and validated (keys to vary and sweep, their
-// distributions, the success specification), and each sample's draws and overrides.
+// distributions, the success specification), and each sample's draws and overrides. The file
+// is read as the scenario's tree (scenario_tree.hpp: locations, input limits, numbers and
+// fractions, did-you-mean), and keys are looked up in the base scenario's field lists
+// (scenario_fields.hpp).
 #include "rovsmc/study.hpp"
-
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
@@ -19,28 +20,17 @@
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/output_file.hpp"
+#include "scenario_fields.hpp"
+#include "scenario_tree.hpp"
 
 namespace rovsmc {
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace detail;
 
 constexpr std::array<const char*, 4> kDofNames{"x", "y", "z", "psi"};
-
-// ---------------------------------------------------------------------------------------------
-// Messages.
-
-std::string location(const std::string& source, const YAML::Mark& mark) {
-  if (mark.is_null() || mark.line < 0) return source;
-  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-}
-
-[[noreturn]] void fail(const std::string& source, const YAML::Node& node, const std::string& path,
-                       const std::string& message) {
-  throw StudyError(location(source, node.Mark()) + ": " + (path.empty() ? "" : path + ": ") +
-                   message);
-}
 
 std::string read_text(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -53,94 +43,111 @@ std::string read_text(const std::string& path, const char* what) {
   return s.str();
 }
 
-// A number, finite; fractions a/b allowed as in scenarios.
-bool parse_number(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  const std::size_t slash = text.find('/');
-  if (slash != std::string::npos) {
-    double a = 0.0, b = 0.0;
-    if (!parse_number(text.substr(0, slash), a) || !parse_number(text.substr(slash + 1), b) ||
-        b == 0.0) {
-      return false;
-    }
-    out = a / b;
-    return std::isfinite(out);
-  }
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && errno == 0 && std::isfinite(out);
-}
-
-double number(const std::string& source, const YAML::Node& node, const std::string& path) {
-  double value = 0.0;
-  if (!node.IsScalar() || !parse_number(node.Scalar(), value)) {
-    fail(source, node, path,
-         "'" + (node.IsScalar() ? node.Scalar() : std::string("(not a scalar)")) +
-             "' is not a number; allowed: a finite number or a fraction a/b");
-  }
-  return value;
-}
-
-void check_keys(const std::string& source, const YAML::Node& map, const std::string& path,
-                const std::vector<std::string>& allowed) {
-  for (const auto& entry : map) {
-    const std::string name = entry.first.as<std::string>();
-    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-      fail(source, entry.first, path.empty() ? name : path + "." + name,
-           "unknown key" + did_you_mean(name, allowed));
-    }
-  }
-}
-
 // ---------------------------------------------------------------------------------------------
-// The resolved base scenario as a YAML tree, to look up base values and check key paths.
+// A key path in the base scenario, found through the field lists (the keys `rovsmc scenario`
+// writes), with its value when that is numeric.
 
-// The node at dotted `key` in `root`; on failure sets `why` (and returns a null node).
-YAML::Node lookup(const YAML::Node& root, const std::string& key, std::string& why) {
-  YAML::Node node;
-  node.reset(root);
-  std::string walked;
-  std::size_t start = 0;
-  while (true) {
+struct KeyLookup {
+  std::string why;           // empty when found
+  std::vector<double> base;  // 1 or 4 numbers (per DOF); empty when not numeric
+};
+
+// The archive that walks `parts` down the fields of the base scenario: at each level it
+// collects the keys there and follows the one that matches.
+class KeyFinder {
+ public:
+  KeyFinder(const std::vector<std::string>& parts, std::size_t depth, std::string walked,
+            KeyLookup& out)
+      : parts_(parts), depth_(depth), walked_(std::move(walked)), out_(out) {}
+
+  void number(const Field& f, double v) { leaf(f.key, {v}); }
+  void per_dof(const Field& f, const Vec4& v) {
+    leaf(f.key, same_on_every_dof(v) ? std::vector<double>{v[0]}
+                                     : std::vector<double>{v[0], v[1], v[2], v[3]});
+  }
+  void flag(const Field& f, bool) { leaf(f.key, {}); }
+  void integer(const Field& f, std::uint64_t v) { leaf(f.key, {static_cast<double>(v)}); }
+  void count(const Field& f, int v) { leaf(f.key, {static_cast<double>(v)}); }
+  void choice(const Field& f, Integrator) { leaf(f.key, {}); }
+  void gain(const Field& f, const GainLaw& g) {
+    if (!g.adaptive) return per_dof(f, g.initial);  // a fixed gain is written as its value
+    level(f.key, [&](KeyFinder& a) {
+      a.flag(kGainAdaptive, g.adaptive);
+      a.per_dof(kGainRate, g.rate);
+      a.per_dof(kGainLeakage, g.leakage);
+      a.per_dof(kGainInitial, g.initial);
+    });
+  }
+  template <class Visit>
+  void section(std::string_view key, Visit&& visit) {
+    level(key, visit);
+  }
+  void nominal_vehicle(std::string_view key, const ClosedLoopParameters& loop) {
+    if (loop.nominal_vehicle) section(key, [&](auto& a) { fields(a, *loop.nominal_vehicle); });
+  }
+  void controllers(std::string_view key, const std::vector<NamedController>& list) {
+    level(key, [&](KeyFinder& a) {
+      for (const NamedController& c : list) {
+        a.level(c.name, [&](KeyFinder& b) {
+          fields(b, c.parameters);
+          fields(b, c.sampling);
+        });
+      }
+    });
+  }
+
+  // After the visit of a level: the part was not among its keys.
+  void finish() {
+    if (matched_ || !out_.why.empty()) return;
+    const std::vector<std::string> names(keys_.begin(), keys_.end());
+    out_.why = "no scenario key '" + join(walked_, part()) + "'" + did_you_mean(part(), names);
+  }
+
+ private:
+  const std::string& part() const { return parts_[depth_]; }
+  bool matches(std::string_view key) {
+    keys_.emplace_back(key);
+    if (matched_ || key != part()) return false;
+    matched_ = true;
+    return true;
+  }
+  void leaf(std::string_view key, std::vector<double> base) {
+    if (!matches(key)) return;
+    if (depth_ + 1 < parts_.size()) {
+      out_.why = "'" + join(walked_, key) + "' has no sub-keys";
+    } else {
+      out_.base = std::move(base);
+    }
+  }
+  template <class Visit>
+  void level(std::string_view key, Visit&& visit) {
+    if (!matches(key) || depth_ + 1 == parts_.size()) return;  // a whole map: not numeric
+    KeyFinder sub(parts_, depth_ + 1, join(walked_, key), out_);
+    visit(sub);
+    sub.finish();
+  }
+
+  const std::vector<std::string>& parts_;
+  std::size_t depth_;
+  std::string walked_;
+  KeyLookup& out_;
+  std::vector<std::string_view> keys_;
+  bool matched_ = false;
+};
+
+KeyLookup lookup(const Scenario& base, const std::string& key) {
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
     const std::size_t dot = key.find('.', start);
-    const std::string part = key.substr(start, dot == std::string::npos ? dot : dot - start);
-    if (!node.IsMap()) {
-      why = "'" + walked + "' has no sub-keys";
-      return YAML::Node();
-    }
-    std::vector<std::string> names;
-    for (const auto& e : node) names.push_back(e.first.as<std::string>());
-    if (std::find(names.begin(), names.end(), part) == names.end()) {
-      why = "no scenario key '" + (walked.empty() ? part : walked + "." + part) + "'" +
-            did_you_mean(part, names);
-      return YAML::Node();
-    }
-    const YAML::Node child = node[part];
-    node.reset(child);
-    walked += (walked.empty() ? "" : ".") + part;
-    if (dot == std::string::npos) return node;
+    parts.push_back(key.substr(start, dot == std::string::npos ? dot : dot - start));
+    if (dot == std::string::npos) break;
     start = dot + 1;
   }
-}
-
-// The base value of a numeric key: one number or four (per DOF).
-bool base_values(const YAML::Node& node, std::vector<double>& out) {
-  out.clear();
-  double v = 0.0;
-  if (node.IsScalar()) {
-    if (!parse_number(node.Scalar(), v)) return false;
-    out.push_back(v);
-    return true;
-  }
-  if (node.IsSequence() && node.size() == 4) {
-    for (const auto& e : node) {
-      if (!e.IsScalar() || !parse_number(e.Scalar(), v)) return false;
-      out.push_back(v);
-    }
-    return true;
-  }
-  return false;
+  KeyLookup out;
+  KeyFinder top(parts, 0, "", out);
+  fields(top, base);
+  top.finish();
+  return out;
 }
 
 std::string list_text(const std::vector<double>& values) {
@@ -176,83 +183,210 @@ bool is_scale(Distribution::Kind k) {
   return k == Distribution::Kind::kScaleUniform || k == Distribution::Kind::kScaleNormal;
 }
 
-Distribution parse_distribution(const std::string& source, const YAML::Node& spec,
-                                const std::string& path, const std::string& name) {
-  Distribution d;
-  d.kind = kind_of(name);
-  const YAML::Node& v = spec[name];
-  const std::string at = path + "." + name;
-  switch (d.kind) {
-    case Distribution::Kind::kUniform:
-    case Distribution::Kind::kScaleUniform:
-      if (!v.IsSequence() || v.size() != 2) fail(source, v, at, "allowed: [lo, hi]");
-      d.lo = number(source, v[0], at + "[0]");
-      d.hi = number(source, v[1], at + "[1]");
-      if (!(d.lo <= d.hi)) {
-        fail(source, v, at,
-             "lo = " + format_double(d.lo) + " > hi = " + format_double(d.hi) +
-                 "; allowed: lo <= hi");
-      }
-      break;
-    case Distribution::Kind::kNormal:
-    case Distribution::Kind::kScaleNormal: {
-      if (!v.IsMap()) fail(source, v, at, "allowed: {mean: M, std: S, min: A, max: B}");
-      check_keys(source, v, at, {"mean", "std", "min", "max"});
-      if (!v["mean"] || !v["std"]) fail(source, v, at, "mean and std are required");
-      d.mean = number(source, v["mean"], at + ".mean");
-      d.std = number(source, v["std"], at + ".std");
-      if (!(d.std > 0.0)) {
-        fail(source, v["std"], at + ".std",
-             format_double(d.std) + " is out of range; allowed: std > 0");
-      }
-      if (v["min"]) d.min = number(source, v["min"], at + ".min");
-      if (v["max"]) d.max = number(source, v["max"], at + ".max");
-      if (!(d.min < d.max)) fail(source, v, at, "min must be < max");
-      const double mass =
-          normal_cdf((d.max - d.mean) / d.std) - normal_cdf((d.min - d.mean) / d.std);
-      if (!(mass >= 0.01)) {
-        fail(source, v, at,
-             "[min, max] holds too little of the normal's probability (" + format_double(mass) +
-                 "); allowed: at least 0.01");
-      }
-      break;
-    }
-    case Distribution::Kind::kChoice:
-      if (!v.IsSequence() || v.size() == 0) fail(source, v, at, "allowed: a non-empty list");
-      for (const auto& c : v) {
-        if (!c.IsScalar()) fail(source, c, at, "each choice must be a scalar");
-        d.choices.push_back(c.Scalar());
-      }
-      break;
+constexpr std::array<std::string_view, 9> kStudyKeys = {
+    "base", "set", "controllers", "samples", "seed", "vary", "sweep", "spec", "keep_worst"};
+constexpr std::array<std::string_view, 5> kDistributions = {"uniform", "normal", "choice",
+                                                            "scale_uniform", "scale_normal"};
+constexpr std::array<std::string_view, 6> kVaryKeys = {"uniform",       "normal",       "choice",
+                                                       "scale_uniform", "scale_normal", "per_dof"};
+constexpr std::array<std::string_view, 4> kNormalKeys = {"mean", "std", "min", "max"};
+constexpr std::array<std::string_view, 4> kSpecKeys = {"tracking_rms_max", "tracking_max_max",
+                                                       "chattering_max", "control_energy_max"};
+
+// Reads a study file's tree. Its messages are the scenario's: `FILE:LINE:COLUMN: KEY: ...`.
+class StudyReader : public NodeReader {
+ public:
+  StudyReader(std::string_view source, std::string directory)
+      : NodeReader(source), directory_(std::move(directory)) {}
+
+  Study study(const Tree& root, const std::string& text);
+
+ private:
+  double number(const Tree& node, const std::string& path) const {
+    return NodeReader::number(node, path, kAnyFinite);
   }
-  return d;
+  // The study's own rules: "V is out of range; allowed: ALLOWED" unless `accepts`.
+  template <class Accepts>
+  double number(const Tree& node, const std::string& path, Accepts accepts,
+                const std::string& allowed) const {
+    const double v = number(node, path);
+    if (!accepts(v)) fail(node.origin, path, format_double(v) + " is out of range", allowed);
+    return v;
+  }
+  // A list of `size` items (0: any number but none), else fails with `problem`.
+  const std::vector<Tree>& items(const Tree& node, const std::string& path, std::size_t size,
+                                 std::string_view problem) const {
+    const bool ok = node.kind == Tree::Kind::kList &&
+                    (size == 0 ? !node.children.empty() : node.children.size() == size);
+    if (!ok) fail(node.origin, path, problem);
+    return node.children;
+  }
+  const std::string& scalar(const Tree& node, const std::string& path,
+                            std::string_view problem) const {
+    if (node.kind != Tree::Kind::kScalar) fail(node.origin, path, problem);
+    return node.scalar;
+  }
+
+  void read_base_and_set(const Tree& root, Study& study) const;
+  void read_controllers(const Tree& root, Study& study) const;
+  void read_sweep(const Tree& node, Study& study) const;
+  void read_vary(const Tree& node, Study& study) const;
+  VaryKey read_vary_key(const Key& key, const Tree& spec, const Study& study) const;
+  Distribution read_distribution(const Tree& spec, const std::string& path,
+                                 const std::string& name) const;
+  std::vector<std::string> read_sweep_values(const Tree& spec, const std::string& path) const;
+  void read_spec(const Tree& node, StudySpec& spec) const;
+  // Checks that KEY=VALUE applies to the base scenario.
+  void check_override(const Study& study, const Origin& at, const std::string& path,
+                      const std::string& key, const std::string& value) const;
+  // The base value of a key the study names, or a failure located at `at`.
+  KeyLookup check_key(const Study& study, const Key& at, const std::string& path) const;
+
+  std::string directory_;
+};
+
+Study StudyReader::study(const Tree& root, const std::string& text) {
+  if (root.kind != Tree::Kind::kMap)
+    fail(root.origin, "", "a study file is a map; see docs/studies.md");
+  check_keys(root, "", kStudyKeys);
+  Study study;
+  study.source = std::string(source());
+  study.text = text;
+  read_base_and_set(root, study);
+  read_controllers(root, study);
+
+  const auto integer = [&](const char* key, double lo, double hi,
+                           const std::string& hi_text) -> std::optional<double> {
+    const Tree* n = root.find(key);
+    if (n == nullptr) return std::nullopt;
+    return number(
+        *n, key, [&](double v) { return v >= lo && v <= hi && v == std::floor(v); },
+        "an integer " + format_double(lo) + ".." + hi_text);
+  };
+  if (const auto v = integer("seed", 0, 9007199254740992.0, format_double(9007199254740992.0))) {
+    study.seed = static_cast<std::uint64_t>(*v);
+  }
+  if (const auto v = integer("keep_worst", 0, 1000, "1000"))
+    study.keep_worst = static_cast<int>(*v);
+  if (const Tree* sw = root.find("sweep")) read_sweep(*sw, study);
+  if (const Tree* va = root.find("vary")) read_vary(*va, study);
+  if (const auto v = integer("samples", 1, 1e7, "10000000")) {
+    study.samples = static_cast<std::int64_t>(*v);
+  } else {
+    study.samples = study.sweep.empty() ? 100 : 1;
+  }
+  if (const Tree* sp = root.find("spec")) read_spec(*sp, study.spec);
+  return study;
+}
+
+void StudyReader::read_base_and_set(const Tree& root, Study& study) const {
+  if (const Tree* b = root.find("base")) {
+    fs::path p(scalar(*b, "base", "allowed: a scenario file path"));
+    if (p.is_relative()) p = fs::path(directory_) / p;
+    study.base_file = p.lexically_normal().string();
+    try {
+      study.base_text = read_text(study.base_file, "base scenario");
+    } catch (const StudyError& e) {
+      fail(b->origin, "base", e.what());
+    }
+  }
+  const Tree* set = root.find("set");
+  if (set != nullptr) {
+    if (set->kind != Tree::Kind::kList) {
+      fail(set->origin, "set", "allowed: a list of KEY.PATH=VALUE strings");
+    }
+    for (const Tree& e : set->children) {
+      if (e.kind != Tree::Kind::kScalar || e.scalar.find('=') == std::string::npos) {
+        fail(e.origin, "set", "allowed: KEY.PATH=VALUE");
+      }
+      study.set.push_back(e.scalar);
+    }
+  }
+  try {
+    study.base = resolve(study, {});
+  } catch (const ScenarioError& e) {
+    const Tree* at = set ? set : root.find("base");
+    fail(at ? at->origin : root.origin, "", std::string("base scenario: ") + e.what());
+  }
+}
+
+void StudyReader::read_controllers(const Tree& root, Study& study) const {
+  std::vector<std::string> known;
+  for (const NamedController& c : study.base.controllers) known.push_back(c.name);
+  const Tree* c = root.find("controllers");
+  if (c == nullptr) {
+    study.controllers = known;
+    return;
+  }
+  for (const Tree& e : items(*c, "controllers", 0,
+                             "allowed: a non-empty list of the base scenario's controllers")) {
+    const std::string name = e.kind == Tree::Kind::kScalar ? e.scalar : std::string();
+    if (study.base.find(name) == nullptr) {
+      fail(e.origin, "controllers",
+           "'" + name + "' is not a controller of the base scenario" + did_you_mean(name, known));
+    }
+    if (std::find(study.controllers.begin(), study.controllers.end(), name) !=
+        study.controllers.end()) {
+      fail(e.origin, "controllers", "'" + name + "' is listed twice");
+    }
+    study.controllers.push_back(name);
+  }
+}
+
+void StudyReader::check_override(const Study& study, const Origin& at, const std::string& path,
+                                 const std::string& key, const std::string& value) const {
+  try {
+    (void)resolve(study, {key + "=" + value});
+  } catch (const ScenarioError& e) {
+    fail(at, path, std::string("the value ") + value + " does not apply: " + e.what());
+  }
+}
+
+KeyLookup StudyReader::check_key(const Study& study, const Key& at, const std::string& path) const {
+  KeyLookup found = lookup(study.base, at.name);
+  if (!found.why.empty()) fail(at.origin, path, found.why);
+  return found;
+}
+
+void StudyReader::read_sweep(const Tree& sw, Study& study) const {
+  if (sw.kind != Tree::Kind::kMap || sw.keys.empty() || sw.keys.size() > 2) {
+    fail(sw.origin, "sweep",
+         "allowed: a map of one or two scenario keys to {values} or {linspace}");
+  }
+  for (std::size_t i = 0; i < sw.keys.size(); ++i) {
+    const std::string& key = sw.keys[i].name;
+    const std::string path = "sweep." + key;
+    check_key(study, sw.keys[i], path);
+    SweepKey s{key, read_sweep_values(sw.children[i], path)};
+    for (const std::string& value : s.values) {
+      check_override(study, sw.children[i].origin, path, key, value);
+    }
+    study.sweep.push_back(std::move(s));
+  }
 }
 
 // The sweep values of one key.
-std::vector<std::string> parse_sweep_values(const std::string& source, const YAML::Node& spec,
-                                            const std::string& path) {
-  if (!spec.IsMap() || spec.size() != 1 || (!spec["values"] && !spec["linspace"])) {
-    fail(source, spec, path, "allowed: {values: [a, b, ...]} or {linspace: [lo, hi, n]}");
+std::vector<std::string> StudyReader::read_sweep_values(const Tree& spec,
+                                                        const std::string& path) const {
+  const Tree* given = spec.find("values");
+  const Tree* linspace = spec.find("linspace");
+  if (spec.kind != Tree::Kind::kMap || spec.keys.size() != 1 || (!given && !linspace)) {
+    fail(spec.origin, path, "allowed: {values: [a, b, ...]} or {linspace: [lo, hi, n]}");
   }
   std::vector<std::string> values;
-  if (const YAML::Node v = spec["values"]) {
-    if (!v.IsSequence() || v.size() == 0) fail(source, v, path + ".values", "a non-empty list");
-    for (const auto& e : v) {
-      if (!e.IsScalar()) fail(source, e, path + ".values", "each value must be a scalar");
-      values.push_back(e.Scalar());
+  if (given) {
+    for (const Tree& e : items(*given, path + ".values", 0, "a non-empty list")) {
+      values.push_back(scalar(e, path + ".values", "each value must be a scalar"));
     }
     return values;
   }
-  const YAML::Node v = spec["linspace"];
   const std::string at = path + ".linspace";
-  if (!v.IsSequence() || v.size() != 3) fail(source, v, at, "allowed: [lo, hi, n]");
-  const double lo = number(source, v[0], at + "[0]");
-  const double hi = number(source, v[1], at + "[1]");
-  const double n = number(source, v[2], at + "[2]");
-  if (!(n >= 2 && n <= 10000 && n == std::floor(n))) {
-    fail(source, v[2], at + "[2]",
-         format_double(n) + " is out of range; allowed: integer 2..10000");
-  }
+  const std::vector<Tree>& v = items(*linspace, at, 3, "allowed: [lo, hi, n]");
+  const double lo = number(v[0], at + "[0]");
+  const double hi = number(v[1], at + "[1]");
+  const double n = number(
+      v[2], at + "[2]", [](double x) { return x >= 2 && x <= 10000 && x == std::floor(x); },
+      "integer 2..10000");
   const auto count = static_cast<int>(n);
   for (int j = 0; j < count; ++j) {
     // Endpoints exact; interior points lo + (hi - lo) j / (n - 1) rounded to 15 significant
@@ -263,6 +397,135 @@ std::vector<std::string> parse_sweep_values(const std::string& source, const YAM
     values.push_back(format_double(std::strtod(text, nullptr)));
   }
   return values;
+}
+
+void StudyReader::read_vary(const Tree& va, Study& study) const {
+  if (va.kind != Tree::Kind::kMap) {
+    fail(va.origin, "vary", "allowed: a map of scenario keys to distributions");
+  }
+  for (std::size_t i = 0; i < va.keys.size(); ++i) {
+    study.vary.push_back(read_vary_key(va.keys[i], va.children[i], study));
+  }
+}
+
+VaryKey StudyReader::read_vary_key(const Key& k, const Tree& spec, const Study& study) const {
+  const std::string& key = k.name;
+  const std::string path = "vary." + key;
+  for (const SweepKey& s : study.sweep) {
+    if (s.key == key) fail(k.origin, path, "is also swept; vary or sweep a key, not both");
+  }
+  const KeyLookup base = check_key(study, k, path);
+  if (spec.kind != Tree::Kind::kMap) {
+    fail(spec.origin, path, "allowed: {uniform|normal|choice|scale_uniform|scale_normal: ...}");
+  }
+  check_keys(spec, path, kVaryKeys);
+  std::string kind;
+  for (std::string_view d : kDistributions) {
+    if (spec.find(d) == nullptr) continue;
+    if (!kind.empty()) {
+      fail(spec.origin, path,
+           "give one distribution, not '" + kind + "' and '" + std::string(d) + "'");
+    }
+    kind = d;
+  }
+  if (kind.empty()) {
+    fail(spec.origin, path,
+         "no distribution; allowed: uniform, normal, choice, scale_uniform, scale_normal");
+  }
+  VaryKey v;
+  v.key = key;
+  v.distribution = read_distribution(spec, path, kind);
+  if (const Tree* p = spec.find("per_dof")) {
+    if (p->kind != Tree::Kind::kScalar || (p->scalar != "true" && p->scalar != "false")) {
+      fail(p->origin, path + ".per_dof", "allowed: true or false");
+    }
+    v.per_dof = p->scalar == "true";
+  }
+  if (v.distribution.kind == Distribution::Kind::kChoice) {
+    for (const std::string& c : v.distribution.choices) {
+      check_override(study, spec.find(kind)->origin, path, key,
+                     v.per_dof ? "[" + c + "," + c + "," + c + "," + c + "]" : c);
+    }
+    return v;
+  }
+  if (base.base.empty()) {
+    fail(k.origin, path,
+         "the base scenario's value is not a number or a list of 4 numbers; only numeric keys can "
+         "be drawn from " +
+             kind);
+  }
+  if (is_scale(v.distribution.kind)) v.base = base.base;
+  // The key must take a number (or, per DOF, a list of four).
+  const std::vector<double>& b = base.base;
+  const std::vector<double> probe(4, b[0]);
+  check_override(study, k.origin, path, key,
+                 v.per_dof ? list_text(b.size() == 4 ? b : probe)
+                           : (b.size() == 4 ? list_text(b) : format_double(b[0])));
+  return v;
+}
+
+Distribution StudyReader::read_distribution(const Tree& spec, const std::string& path,
+                                            const std::string& name) const {
+  Distribution d;
+  d.kind = kind_of(name);
+  const Tree& v = *spec.find(name);
+  const std::string at = path + "." + name;
+  switch (d.kind) {
+    case Distribution::Kind::kUniform:
+    case Distribution::Kind::kScaleUniform: {
+      const std::vector<Tree>& lohi = items(v, at, 2, "allowed: [lo, hi]");
+      d.lo = number(lohi[0], at + "[0]");
+      d.hi = number(lohi[1], at + "[1]");
+      if (!(d.lo <= d.hi)) {
+        fail(v.origin, at, "lo = " + format_double(d.lo) + " > hi = " + format_double(d.hi),
+             "lo <= hi");
+      }
+      break;
+    }
+    case Distribution::Kind::kNormal:
+    case Distribution::Kind::kScaleNormal: {
+      if (v.kind != Tree::Kind::kMap) {
+        fail(v.origin, at, "allowed: {mean: M, std: S, min: A, max: B}");
+      }
+      check_keys(v, at, kNormalKeys);
+      if (!v.find("mean") || !v.find("std")) fail(v.origin, at, "mean and std are required");
+      d.mean = number(*v.find("mean"), at + ".mean");
+      d.std = number(
+          *v.find("std"), at + ".std", [](double s) { return s > 0.0; }, "std > 0");
+      if (const Tree* m = v.find("min")) d.min = number(*m, at + ".min");
+      if (const Tree* m = v.find("max")) d.max = number(*m, at + ".max");
+      if (!(d.min < d.max)) fail(v.origin, at, "min must be < max");
+      const double mass =
+          normal_cdf((d.max - d.mean) / d.std) - normal_cdf((d.min - d.mean) / d.std);
+      if (!(mass >= 0.01)) {
+        fail(
+            v.origin, at,
+            "[min, max] holds too little of the normal's probability (" + format_double(mass) + ")",
+            "at least 0.01");
+      }
+      break;
+    }
+    case Distribution::Kind::kChoice:
+      for (const Tree& c : items(v, at, 0, "allowed: a non-empty list")) {
+        d.choices.push_back(scalar(c, at, "each choice must be a scalar"));
+      }
+      break;
+  }
+  return d;
+}
+
+void StudyReader::read_spec(const Tree& sp, StudySpec& spec) const {
+  if (sp.kind != Tree::Kind::kMap) fail(sp.origin, "spec", "allowed: a map of thresholds");
+  check_keys(sp, "spec", kSpecKeys);
+  std::optional<double>* thresholds[] = {&spec.tracking_rms_max, &spec.tracking_max_max,
+                                         &spec.chattering_max, &spec.control_energy_max};
+  for (std::size_t i = 0; i < kSpecKeys.size(); ++i) {
+    if (const Tree* t = sp.find(kSpecKeys[i])) {
+      const std::string path = "spec." + std::string(kSpecKeys[i]);
+      *thresholds[i] = number(*t, path);
+      if (!(**thresholds[i] >= 0.0)) fail(t->origin, path, "allowed: >= 0");
+    }
+  }
 }
 
 }  // namespace
@@ -327,217 +590,14 @@ std::vector<std::string> Study::value_columns() const {
 
 Study parse_study(const std::string& text, const std::string& source_name,
                   const std::string& directory) {
-  Study study;
-  study.source = source_name;
-  study.text = text;
-  const std::string& src = source_name;
-  YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw StudyError(location(src, e.mark) + ": YAML syntax error: " + e.msg);
-  }
-  if (!root.IsMap()) fail(src, root, "", "a study file is a map; see docs/studies.md");
-  check_keys(
-      src, root, "",
-      {"base", "set", "controllers", "samples", "seed", "vary", "sweep", "spec", "keep_worst"});
-
-  if (const YAML::Node b = root["base"]) {
-    if (!b.IsScalar()) fail(src, b, "base", "allowed: a scenario file path");
-    fs::path p(b.Scalar());
-    if (p.is_relative()) p = fs::path(directory) / p;
-    study.base_file = p.lexically_normal().string();
-    try {
-      study.base_text = read_text(study.base_file, "base scenario");
-    } catch (const StudyError& e) {
-      fail(src, b, "base", e.what());
-    }
-  }
-  if (const YAML::Node s = root["set"]) {
-    if (!s.IsSequence()) fail(src, s, "set", "allowed: a list of KEY.PATH=VALUE strings");
-    for (const auto& e : s) {
-      if (!e.IsScalar() || e.Scalar().find('=') == std::string::npos) {
-        fail(src, e, "set", "allowed: KEY.PATH=VALUE");
-      }
-      study.set.push_back(e.Scalar());
-    }
-  }
-  try {
-    study.base = resolve(study, {});
+    const Tree root =
+        load_tree(text, source_name, Origin::Kind::kFile,
+                  {"a study file", "study keys (base, set, vary, ...)", "YAML syntax error"});
+    return StudyReader(source_name, directory).study(root, text);
   } catch (const ScenarioError& e) {
-    fail(src,
-         root["set"]    ? root["set"]
-         : root["base"] ? root["base"]
-                        : root,
-         "", std::string("base scenario: ") + e.what());
+    throw StudyError(e.what());  // the tree's messages, about the study file
   }
-
-  std::vector<std::string> known;
-  for (const NamedController& c : study.base.controllers) known.push_back(c.name);
-  if (const YAML::Node c = root["controllers"]) {
-    if (!c.IsSequence() || c.size() == 0) {
-      fail(src, c, "controllers", "allowed: a non-empty list of the base scenario's controllers");
-    }
-    for (const auto& e : c) {
-      const std::string name = e.IsScalar() ? e.Scalar() : std::string();
-      if (study.base.find(name) == nullptr) {
-        fail(src, e, "controllers",
-             "'" + name + "' is not a controller of the base scenario" + did_you_mean(name, known));
-      }
-      if (std::find(study.controllers.begin(), study.controllers.end(), name) !=
-          study.controllers.end()) {
-        fail(src, e, "controllers", "'" + name + "' is listed twice");
-      }
-      study.controllers.push_back(name);
-    }
-  } else {
-    study.controllers = known;
-  }
-
-  const auto integer = [&](const char* key, double lo, double hi) -> std::optional<double> {
-    const YAML::Node n = root[key];
-    if (!n) return std::nullopt;
-    const double v = number(src, n, key);
-    if (!(v >= lo && v <= hi && v == std::floor(v))) {
-      fail(src, n, key,
-           format_double(v) + " is out of range; allowed: an integer " + format_double(lo) + ".." +
-               format_double(hi));
-    }
-    return v;
-  };
-  if (const auto v = integer("seed", 0, 9007199254740992.0)) {
-    study.seed = static_cast<std::uint64_t>(*v);
-  }
-  if (const auto v = integer("keep_worst", 0, 1000)) study.keep_worst = static_cast<int>(*v);
-
-  YAML::Node resolved;
-  try {
-    resolved = YAML::Load(to_yaml(study.base));
-  } catch (const YAML::Exception& e) {
-    throw StudyError(src + ": internal error reading the resolved base scenario: " + e.msg);
-  }
-  // Checks that KEY=VALUE applies to the base scenario.
-  const auto check_override = [&](const YAML::Node& at, const std::string& path,
-                                  const std::string& key, const std::string& value) {
-    try {
-      (void)resolve(study, {key + "=" + value});
-    } catch (const ScenarioError& e) {
-      fail(src, at, path, std::string("the value ") + value + " does not apply: " + e.what());
-    }
-  };
-  const auto check_key = [&](const YAML::Node& at, const std::string& path,
-                             const std::string& key) {
-    std::string why;
-    const YAML::Node node = lookup(resolved, key, why);
-    if (!why.empty()) fail(src, at, path, why);
-    return node;
-  };
-
-  if (const YAML::Node sw = root["sweep"]) {
-    if (!sw.IsMap() || sw.size() == 0 || sw.size() > 2) {
-      fail(src, sw, "sweep",
-           "allowed: a map of one or two scenario keys to {values} or {linspace}");
-    }
-    for (const auto& e : sw) {
-      const std::string key = e.first.as<std::string>();
-      const std::string path = "sweep." + key;
-      check_key(e.first, path, key);
-      SweepKey s{key, parse_sweep_values(src, e.second, path)};
-      for (const std::string& value : s.values) check_override(e.second, path, key, value);
-      study.sweep.push_back(std::move(s));
-    }
-  }
-
-  if (const YAML::Node va = root["vary"]) {
-    if (!va.IsMap()) fail(src, va, "vary", "allowed: a map of scenario keys to distributions");
-    for (const auto& e : va) {
-      const std::string key = e.first.as<std::string>();
-      const std::string path = "vary." + key;
-      for (const SweepKey& s : study.sweep) {
-        if (s.key == key) fail(src, e.first, path, "is also swept; vary or sweep a key, not both");
-      }
-      const YAML::Node base_node = check_key(e.first, path, key);
-      const YAML::Node& spec = e.second;
-      const std::vector<std::string> kinds{"uniform", "normal", "choice", "scale_uniform",
-                                           "scale_normal"};
-      if (!spec.IsMap()) {
-        fail(src, spec, path, "allowed: {uniform|normal|choice|scale_uniform|scale_normal: ...}");
-      }
-      std::vector<std::string> allowed = kinds;
-      allowed.emplace_back("per_dof");
-      check_keys(src, spec, path, allowed);
-      std::string kind;
-      for (const std::string& k : kinds) {
-        if (spec[k]) {
-          if (!kind.empty())
-            fail(src, spec, path, "give one distribution, not '" + kind + "' and '" + k + "'");
-          kind = k;
-        }
-      }
-      if (kind.empty())
-        fail(src, spec, path,
-             "no distribution; allowed: uniform, normal, choice, scale_uniform, scale_normal");
-      VaryKey v;
-      v.key = key;
-      v.distribution = parse_distribution(src, spec, path, kind);
-      if (const YAML::Node p = spec["per_dof"]) {
-        if (!p.IsScalar() || (p.Scalar() != "true" && p.Scalar() != "false")) {
-          fail(src, p, path + ".per_dof", "allowed: true or false");
-        }
-        v.per_dof = p.Scalar() == "true";
-      }
-      std::vector<double> base;
-      const bool numeric_base = base_values(base_node, base);
-      if (v.distribution.kind == Distribution::Kind::kChoice) {
-        for (const std::string& c : v.distribution.choices) {
-          check_override(spec[kind], path, key,
-                         v.per_dof ? "[" + c + "," + c + "," + c + "," + c + "]" : c);
-        }
-      } else {
-        if (!numeric_base) {
-          fail(src, e.first, path,
-               "the base scenario's value is not a number or a list of 4 numbers; only numeric "
-               "keys can be drawn from " +
-                   kind);
-        }
-        if (is_scale(v.distribution.kind)) v.base = base;
-        // The key must take a number (or, per DOF, a list of four).
-        const std::vector<double> probe(4, base[0]);
-        check_override(e.first, path, key,
-                       v.per_dof ? list_text(base.size() == 4 ? base : probe)
-                                 : (base.size() == 4 ? list_text(base) : format_double(base[0])));
-      }
-      study.vary.push_back(std::move(v));
-    }
-  }
-
-  if (const YAML::Node n = root["samples"]) {
-    const double s = number(src, n, "samples");
-    if (!(s >= 1 && s <= 1e7 && s == std::floor(s))) {
-      fail(src, n, "samples",
-           format_double(s) + " is out of range; allowed: an integer 1..10000000");
-    }
-    study.samples = static_cast<std::int64_t>(s);
-  } else {
-    study.samples = study.sweep.empty() ? 100 : 1;
-  }
-
-  if (const YAML::Node sp = root["spec"]) {
-    if (!sp.IsMap()) fail(src, sp, "spec", "allowed: a map of thresholds");
-    check_keys(src, sp, "spec",
-               {"tracking_rms_max", "tracking_max_max", "chattering_max", "control_energy_max"});
-    const auto threshold = [&](const char* key, std::optional<double>& out) {
-      if (const YAML::Node t = sp[key]) {
-        out = number(src, t, std::string("spec.") + key);
-        if (!(*out >= 0.0)) fail(src, t, std::string("spec.") + key, "allowed: >= 0");
-      }
-    };
-    threshold("tracking_rms_max", study.spec.tracking_rms_max);
-    threshold("tracking_max_max", study.spec.tracking_max_max);
-    threshold("chattering_max", study.spec.chattering_max);
-    threshold("control_energy_max", study.spec.control_energy_max);
-  }
-  return study;
 }
 
 Study load_study(const std::string& path) {
