@@ -1,6 +1,8 @@
-// The scenario writer: to_yaml (every key explicit) and the table of keys of
-// docs/scenario-keys.md, both driven by the field lists (scenario_fields.hpp).
-#include <bit>
+// The scenario writer: to_yaml (every key explicit, written with YAML::Emitter, the library's
+// one YAML emitter) and the table of keys of docs/scenario-keys.md, both driven by the field
+// lists (scenario_fields.hpp).
+#include <yaml-cpp/yaml.h>
+
 #include <cstdint>
 #include <string>
 
@@ -14,84 +16,90 @@ namespace {
 
 using namespace detail;
 
-std::string yaml_vec4(const Vec4& v) {
+// The shortest text of a 4-vector, for the key table: one number when the four are the same.
+std::string vec4_text(const Vec4& v) {
   if (same_on_every_dof(v)) return number_text(v[0]);
   return "[" + number_text(v[0]) + ", " + number_text(v[1]) + ", " + number_text(v[2]) + ", " +
          number_text(v[3]) + "]";
 }
 
-std::string yaml_gain(const GainLaw& g) {
-  if (!g.adaptive) return yaml_vec4(g.initial);
+std::string gain_text(const GainLaw& g) {
+  if (!g.adaptive) return vec4_text(g.initial);
   return "{" + std::string(kGainAdaptive.key) + ": true, " + std::string(kGainRate.key) + ": " +
-         yaml_vec4(g.rate) + ", " + std::string(kGainLeakage.key) + ": " + yaml_vec4(g.leakage) +
-         ", " + std::string(kGainInitial.key) + ": " + yaml_vec4(g.initial) + "}";
+         vec4_text(g.rate) + ", " + std::string(kGainLeakage.key) + ": " + vec4_text(g.leakage) +
+         ", " + std::string(kGainInitial.key) + ": " + vec4_text(g.initial) + "}";
 }
 
-std::string yaml_key(std::string_view name) {
-  // Names are [A-Za-z0-9_-]+; quote those YAML would not read back as the same plain string.
-  if (name.front() == '-' || name == "null" || name == "Null" || name == "NULL") {
-    return "\"" + std::string(name) + "\"";
-  }
-  return std::string(name);
-}
-
-// The archive that writes the fields as block YAML, one `key: value` line each.
+// The archive that writes the fields into a YAML::Emitter: block maps, a 4-vector as one number
+// or a flow list, an adaptive gain as a flow map, numbers in number_text's shortest form.
 class FieldWriter {
  public:
-  FieldWriter(std::string& out, int indent, double step)
-      : out_(out), indent_(indent), step_(step) {}
+  FieldWriter(YAML::Emitter& out, double step) : out_(out), step_(step) {}
 
-  void number(const Field& f, double v) { line(f.key, number_text(v)); }
-  void per_dof(const Field& f, const Vec4& v) { line(f.key, yaml_vec4(v)); }
-  void flag(const Field& f, bool v) { line(f.key, v ? "true" : "false"); }
-  void integer(const Field& f, std::uint64_t v) { line(f.key, std::to_string(v)); }
-  void count(const Field& f, int v) { line(f.key, std::to_string(v)); }
-  void choice(const Field& f, Integrator v) { line(f.key, name(v)); }
-  void gain(const Field& f, const GainLaw& g) { line(f.key, yaml_gain(g)); }
+  void number(const Field& f, double v) { key(f.key) << number_text(v); }
+  void per_dof(const Field& f, const Vec4& v) {
+    key(f.key);
+    vec4(v);
+  }
+  void flag(const Field& f, bool v) { key(f.key) << (v ? "true" : "false"); }
+  void integer(const Field& f, std::uint64_t v) { key(f.key) << std::to_string(v); }
+  void count(const Field& f, int v) { key(f.key) << std::to_string(v); }
+  void choice(const Field& f, Integrator v) { key(f.key) << name(v); }
+  void gain(const Field& f, const GainLaw& g) {
+    if (!g.adaptive) return per_dof(f, g.initial);
+    key(f.key) << YAML::Flow << YAML::BeginMap;
+    flag(kGainAdaptive, true);
+    per_dof(kGainRate, g.rate);
+    per_dof(kGainLeakage, g.leakage);
+    per_dof(kGainInitial, g.initial);
+    out_ << YAML::EndMap;
+  }
   template <class Visit>
-  void section(std::string_view key, Visit&& visit) {
-    line(key);
-    FieldWriter sub(out_, indent_ + 1, step_);
-    visit(sub);
+  void section(std::string_view name, Visit&& visit) {
+    key(name) << YAML::BeginMap;
+    visit(*this);
+    out_ << YAML::EndMap;
   }
-  void nominal_vehicle(std::string_view key, const ClosedLoopParameters& loop) {
+  void nominal_vehicle(std::string_view name, const ClosedLoopParameters& loop) {
     if (!loop.nominal_vehicle) return;
-    comment("The observer/controller model (nominal_scale is not used):");
-    section(key, [&](auto& a) { fields(a, *loop.nominal_vehicle); });
+    out_ << YAML::Newline
+         << YAML::Comment("The observer/controller model (nominal_scale is not used):");
+    section(name, [&](auto& a) { fields(a, *loop.nominal_vehicle); });
   }
-  void controllers(std::string_view key, const std::vector<NamedController>& list) {
-    line(key);
+  void controllers(std::string_view name, const std::vector<NamedController>& list) {
+    key(name) << YAML::BeginMap;
     for (const NamedController& c : list) {
-      line(yaml_key(c.name), {}, 1);
-      FieldWriter sub(out_, indent_ + 2, step_);
-      fields(sub, c.parameters);
+      // Names are [A-Za-z0-9_-]+; the emitter quotes "null" and the like, a leading '-' is quoted
+      // here (a plain "-x" key reads back the same, but stays quoted as it always was).
+      out_ << YAML::Key;
+      if (c.name.front() == '-') out_ << YAML::DoubleQuoted;
+      out_ << c.name << YAML::Value << YAML::BeginMap;
+      fields(*this, c.parameters);
       if (c.sampling.sampled()) {  // continuous controllers have no rate_hz key
         ControllerSampling resolved = c.sampling;
         resolved.substeps = c.sampling.resolved_substeps(step_);
-        fields(sub, resolved);
+        fields(*this, resolved);
       }
+      out_ << YAML::EndMap;
     }
-  }
-  void comment(std::string_view text) {
-    out_ += "# ";
-    out_ += text;
-    out_ += '\n';
+    out_ << YAML::EndMap;
   }
 
  private:
-  void line(std::string_view key, std::string_view value = {}, int deeper = 0) {
-    out_.append(static_cast<std::size_t>(indent_ + deeper) * 2, ' ');
-    out_ += key;
-    out_ += ':';
-    if (!value.empty()) {
-      out_ += ' ';
-      out_ += value;
+  YAML::Emitter& key(std::string_view name) {
+    return out_ << YAML::Key << std::string(name) << YAML::Value;
+  }
+  void vec4(const Vec4& v) {
+    if (same_on_every_dof(v)) {
+      out_ << number_text(v[0]);
+      return;
     }
-    out_ += '\n';
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < kDof; ++i) out_ << number_text(v[i]);
+    out_ << YAML::EndSeq;
   }
 
-  std::string& out_;
-  int indent_;
+  YAML::Emitter& out_;
   double step_;  // simulation.step, for a sampled controller's resolved substeps
 };
 
@@ -105,7 +113,7 @@ class KeyTable {
   void number(const Field& f, double v) {
     row(f, f.rule.accepts(v) ? number_text(v) : "absent", range(f));
   }
-  void per_dof(const Field& f, const Vec4& v) { row(f, yaml_vec4(v), range(f) + ", per DOF"); }
+  void per_dof(const Field& f, const Vec4& v) { row(f, vec4_text(v), range(f) + ", per DOF"); }
   void flag(const Field& f, bool v) { row(f, v ? "true" : "false", "true or false"); }
   void integer(const Field& f, std::uint64_t v) { row(f, std::to_string(v), range(f)); }
   void count(const Field& f, int v) {
@@ -113,7 +121,7 @@ class KeyTable {
   }
   void choice(const Field& f, Integrator v) { row(f, name(v), range(f)); }
   void gain(const Field& f, const GainLaw& g) {
-    row(f, yaml_gain(g), range(f) + ", per DOF (fixed), or a map of the keys below");
+    row(f, gain_text(g), range(f) + ", per DOF (fixed), or a map of the keys below");
     KeyTable sub(out_, join(prefix_, f.key), from_preset_);
     sub.flag(kGainAdaptive, g.adaptive);
     sub.per_dof(kGainRate, g.rate);
@@ -169,12 +177,14 @@ class KeyTable {
 }  // namespace
 
 std::string to_yaml(const Scenario& s) {
-  std::string out;
-  FieldWriter writer(out, 0, s.simulation.step);
-  writer.comment(
+  YAML::Emitter out;
+  out << YAML::Comment(
       "Resolved rovsmc scenario: every key explicit, numbers in shortest round-trip form.");
+  out << YAML::BeginMap;
+  FieldWriter writer(out, s.simulation.step);
   fields(writer, s);
-  return out;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 std::string scenario_keys_markdown() {
