@@ -1,11 +1,8 @@
 #include "rovsmc/controller.hpp"
 
-#include <array>
 #include <cmath>
-#include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 
 #include "number_text.hpp"
 #include "scenario_fields.hpp"
@@ -14,78 +11,21 @@ namespace rovsmc {
 
 namespace {
 
-using detail::Field;
-
-// The archive that checks the kernel's fields against the scenario's rules
-// (scenario_fields.hpp). Every string is built only on a rejection: a valid configuration is
-// checked without allocating (the sampled simulation builds its kernel inside simulate(), which
-// allocates nothing).
-class FieldChecker {
- public:
-  void number(const Field& f, double v) {
-    if (!std::isfinite(v) || !f.rule.accepts(v)) reject(name(f.key), text(v), f);
-  }
-  void per_dof(const Field& f, const Vec4& v) {
-    for (int i = 0; i < kDof; ++i) {
-      if (!std::isfinite(v[i]) || !f.rule.accepts(v[i])) {
-        reject(name(f.key) + "[" + std::to_string(i) + "]", text(v[i]), f);
-      }
-    }
-  }
-  void flag(const Field&, bool) {}
-  void integer(const Field&, std::uint64_t) {}
-  void count(const Field& f, int n) {
-    if (!f.rule.accepts(static_cast<double>(n))) reject(name(f.key), std::to_string(n), f);
-  }
-  void choice(const Field& f, Integrator i) {
-    if (i != Integrator::rk4 && i != Integrator::euler) {
-      fail(name(f.key), std::to_string(static_cast<int>(i)),
-           "Integrator::rk4 or Integrator::euler");
-    }
-  }
-  void gain(const Field& f, const GainLaw& g) {
-    section(f.key, [&](FieldChecker& a) {
-      a.per_dof(detail::kGainInitial, g.initial);
-      if (g.adaptive) {
-        a.per_dof(detail::kGainRate, g.rate);
-        a.per_dof(detail::kGainLeakage, g.leakage);
-      }
-    });
-  }
-  template <class Visit>
-  void section(std::string_view key, Visit&& visit) {
-    path_[depth_++] = key;
-    visit(*this);
-    --depth_;
-  }
-
-  [[noreturn]] static void fail(const std::string& field, const std::string& value,
-                                const std::string& allowed) {
-    throw std::invalid_argument("ControllerKernelParameters." + field + ": " + value +
-                                " is out of range; allowed: " + allowed);
-  }
-
- private:
-  static std::string text(double v) { return detail::shortest_text(v); }
-  [[noreturn]] static void reject(const std::string& field, const std::string& value,
-                                  const Field& f) {
-    fail(field, value, detail::allowed_text(f.rule, f.key));
-  }
-  std::string name(std::string_view key) const {
-    std::string out;
-    for (int i = 0; i < depth_; ++i) (out += path_[static_cast<std::size_t>(i)]) += '.';
-    return out += key;
-  }
-
-  std::array<std::string_view, 4> path_{};
-  int depth_ = 0;
-};
+[[noreturn]] void reject(const std::string& field, const std::string& problem,
+                         const std::string& allowed) {
+  throw std::invalid_argument("ControllerKernelParameters." + field + ": " + problem +
+                              "; allowed: " + allowed);
+}
 
 }  // namespace
 
 void validate(const ControllerKernelParameters& p) {
-  FieldChecker checker;
-  detail::fields(checker, p);
+  // The scenario's rules (scenario_fields.hpp). A valid configuration is checked without
+  // allocating (the sampled simulation builds its kernel inside simulate(), which allocates
+  // nothing).
+  detail::RangeCheck check;
+  detail::fields(check, p);
+  if (check.problem) reject(check.problem->field, check.problem->problem, check.problem->allowed);
 
   // Relations: the nominal inertia M0 = diag(m - X_udot, ...) positive definite, and the
   // sub-step resolving the equivalent-injection filter (z_dot = -z / T_f; explicit Euler is
@@ -94,19 +34,18 @@ void validate(const ControllerKernelParameters& p) {
   const Vec4 inertia = VehicleModel(p.nominal_vehicle).inertia();
   for (int i = 0; i < kDof; ++i) {
     if (!(inertia[i] > 0.0)) {
-      FieldChecker::fail("nominal_vehicle.added_mass[" + std::to_string(i) + "]",
-                         detail::shortest_text(added[i]),
-                         "a value that keeps the inertia m - X_udot (I_z - N_rdot for yaw) > 0");
+      reject("nominal_vehicle.added_mass[" + std::to_string(i) + "]",
+             detail::shortest_text(added[i]) + " is out of range",
+             "a value that keeps the inertia m - X_udot (I_z - N_rdot for yaw) > 0");
     }
   }
   const double t_f = p.controller.observer.filter_time_constant;
   const double h = p.period / p.substeps;
   if (h > t_f) {
-    FieldChecker::fail("substeps", std::to_string(p.substeps),
-                       "substeps >= period / controller.observer.filter_time_constant = " +
-                           detail::shortest_text(p.period / t_f) +
-                           " (the sub-step period / substeps = " + detail::shortest_text(h) +
-                           " s must not exceed the filter time constant)");
+    reject("substeps", std::to_string(p.substeps) + " is out of range",
+           "substeps >= period / controller.observer.filter_time_constant = " +
+               detail::shortest_text(p.period / t_f) + " (the sub-step period / substeps = " +
+               detail::shortest_text(h) + " s must not exceed the filter time constant)");
   }
 }
 

@@ -19,6 +19,8 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <string_view>
 #include <type_traits>
 #include <vector>
@@ -66,6 +68,14 @@ struct Field {
   std::string_view meaning;
 };
 
+// A gain (observer.gamma2, law.gain) is a number or a list (fixed) or a map of these keys:
+// k_dot = rate (-leakage k + |s|) from k(0) = initial.
+inline constexpr Field kGainAdaptive{"adaptive", "", kAnyFinite, "adapted (true) or fixed"};
+inline constexpr Field kGainRate{"rate", "", kPositive, "p, adaptation rate (adaptive only)"};
+inline constexpr Field kGainLeakage{"leakage", "", kPositive, "eps, leakage (adaptive only)"};
+inline constexpr Field kGainInitial{"initial", "", kNonNegative, "k(0); a fixed gain's value"};
+inline constexpr Field kGainValue{"value", "", kNonNegative, "a fixed gain's value"};
+
 /// `S` is `T` or `const T`: one list serves the archives that write and those that look.
 template <class S, class T>
 concept either = std::same_as<std::remove_const_t<S>, T>;
@@ -94,6 +104,73 @@ std::vector<std::string_view> keys_of(Visit&& visit) {
   visit(list);
   return std::move(list.keys);
 }
+
+/// The archive that checks values that did not come from a file (the kernel's parameters, a
+/// sensor built in C++) against the lists' rules: `problem` is the first field out of range,
+/// "a.b.key[i]", with what is wrong and what is allowed. Allocates only when it finds one.
+class RangeCheck {
+ public:
+  struct Problem {
+    std::string field;    // the key path, "[i]" for a DOF
+    std::string problem;  // "-1 is out of range", "nan is not a finite number"
+    std::string allowed;
+  };
+  std::optional<Problem> problem;
+
+  void number(const Field& f, double v) { check(f, v, -1); }
+  void per_dof(const Field& f, const Vec4& v) {
+    for (int i = 0; i < kDof; ++i) check(f, v[i], i);
+  }
+  void flag(const Field&, bool) {}
+  void integer(const Field&, std::uint64_t) {}
+  void count(const Field& f, int n) {
+    if (!problem && !f.rule.accepts(static_cast<double>(n))) {
+      problem =
+          Problem{name(f.key), std::to_string(n) + " is out of range", allowed_text(f.rule, f.key)};
+    }
+  }
+  void choice(const Field& f, Integrator i) {
+    if (!problem && i != Integrator::rk4 && i != Integrator::euler) {
+      problem = Problem{name(f.key), std::to_string(static_cast<int>(i)) + " is out of range",
+                        "Integrator::rk4 or Integrator::euler"};
+    }
+  }
+  void gain(const Field& f, const GainLaw& g) {
+    section(f.key, [&](RangeCheck& a) {
+      a.per_dof(kGainInitial, g.initial);
+      if (g.adaptive) {
+        a.per_dof(kGainRate, g.rate);
+        a.per_dof(kGainLeakage, g.leakage);
+      }
+    });
+  }
+  template <class Visit>
+  void section(std::string_view key, Visit&& visit) {
+    path_[static_cast<std::size_t>(depth_++)] = key;
+    visit(*this);
+    --depth_;
+  }
+
+ private:
+  void check(const Field& f, double v, int dof) {
+    if (problem || (std::isfinite(v) && f.rule.accepts(v))) return;
+    std::string field = name(f.key);
+    if (dof >= 0) field += "[" + std::to_string(dof) + "]";
+    if (!std::isfinite(v)) {
+      problem = Problem{field, number_text(v) + " is not a finite number", "a finite number"};
+    } else {
+      problem = Problem{field, number_text(v) + " is out of range", allowed_text(f.rule, f.key)};
+    }
+  }
+  std::string name(std::string_view key) const {
+    std::string out;
+    for (int i = 0; i < depth_; ++i) (out += path_[static_cast<std::size_t>(i)]) += '.';
+    return out += key;
+  }
+
+  std::array<std::string_view, 4> path_{};
+  int depth_ = 0;
+};
 
 // ---------------------------------------------------------------------------------------------
 // The lists, in file order.
@@ -182,27 +259,22 @@ void fields(A& a, I& s) {
   a.per_dof({"nu_hat", "m/s, rad/s", kAnyFinite, "observer's estimate nu_hat(0)"}, s.nu_hat);
 }
 
-// Relations with the plant step are sensor_problem()'s (sensor.hpp).
+// sensor_problem() (sensor.hpp) checks these ranges too, and the relations with the plant step.
 template <class A, either<SensorParameters> S>
 void fields(A& a, S& s) {
   a.per_dof({"noise_std", "m, rad", kNonNegative, "white Gaussian noise per sample, std"},
             s.noise_std);
   a.per_dof({"bias", "m, rad", kAnyFinite, "constant offset"}, s.bias);
   a.per_dof({"quantization", "m, rad", kNonNegative, "resolution; 0: none"}, s.quantization);
-  a.number({"rate_hz", "Hz", kNonNegative, "samples per second, 1 / (n step); 0: every step"},
+  a.number({"rate_hz",
+            "Hz",
+            {[](double v) { return v >= 0.0; }, "{} >= 0 (0: a sample every plant step)"},
+            "samples per second, 1 / (n step)"},
            s.rate_hz);
   a.number({"latency", "s", kNonNegative, "from sampling to delivery, a multiple of step"},
            s.latency);
   a.integer({"seed", "", kSeed, "of the noise"}, s.seed);
 }
-
-// A gain (observer.gamma2, law.gain) is a number or a list (fixed) or a map of these keys:
-// k_dot = rate (-leakage k + |s|) from k(0) = initial.
-inline constexpr Field kGainAdaptive{"adaptive", "", kAnyFinite, "adapted (true) or fixed"};
-inline constexpr Field kGainRate{"rate", "", kPositive, "p, adaptation rate (adaptive only)"};
-inline constexpr Field kGainLeakage{"leakage", "", kPositive, "eps, leakage (adaptive only)"};
-inline constexpr Field kGainInitial{"initial", "", kNonNegative, "k(0); a fixed gain's value"};
-inline constexpr Field kGainValue{"value", "", kNonNegative, "a fixed gain's value"};
 
 template <class A, either<ObserverParameters> O>
 void fields(A& a, O& o) {

@@ -9,6 +9,7 @@
 
 #include "number_text.hpp"
 #include "rovsmc/random.hpp"
+#include "scenario_fields.hpp"
 
 namespace rovsmc {
 
@@ -25,21 +26,6 @@ bool near_integer(double n) {
   return std::abs(n - std::round(n)) <= kRelativeTolerance * n;
 }
 
-std::optional<SensorProblem> vec4_problem(const Vec4& v, const char* name, bool non_negative) {
-  for (int i = 0; i < kDof; ++i) {
-    const std::string field = std::string(name) + "[" + std::to_string(i) + "]";
-    if (!std::isfinite(v[i])) {
-      return SensorProblem{field, shortest_text(v[i]) + " is not a finite number",
-                           "a finite number"};
-    }
-    if (non_negative && v[i] < 0.0) {
-      return SensorProblem{field, shortest_text(v[i]) + " is out of range",
-                           std::string(name) + " >= 0"};
-    }
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double step,
@@ -48,16 +34,15 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
   if (!(std::isfinite(step) && step > 0.0)) {
     return SensorProblem{h_name, shortest_text(step) + " is out of range", h_name + " > 0"};
   }
-  if (auto problem = vec4_problem(p.noise_std, "noise_std", true)) return problem;
-  if (auto problem = vec4_problem(p.bias, "bias", false)) return problem;
-  if (auto problem = vec4_problem(p.quantization, "quantization", true)) return problem;
+  // Each field's range: the scenario's rules (scenario_fields.hpp).
+  detail::RangeCheck check;
+  detail::fields(check, p);
+  if (check.problem) {
+    return SensorProblem{check.problem->field, check.problem->problem, check.problem->allowed};
+  }
 
   const std::string h_text = h_name + " = " + shortest_text(step);
   std::int64_t period = 1;
-  if (!(std::isfinite(p.rate_hz) && p.rate_hz >= 0.0)) {
-    return SensorProblem{"rate_hz", shortest_text(p.rate_hz) + " is out of range",
-                         "rate_hz >= 0 (0: a sample every plant step)"};
-  }
   if (p.rate_hz > 0.0) {
     const double n = 1.0 / p.rate_hz / step;  // plant steps per sample period
     if (n < 1.0 - kRelativeTolerance) {
@@ -85,10 +70,6 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
     period = static_cast<std::int64_t>(std::llround(n));
   }
 
-  if (!(std::isfinite(p.latency) && p.latency >= 0.0)) {
-    return SensorProblem{"latency", shortest_text(p.latency) + " is out of range",
-                         "latency >= 0 [s]"};
-  }
   std::int64_t latency = 0;
   if (p.latency > 0.0) {
     const double n = p.latency / step;

@@ -315,7 +315,7 @@ TEST(Sensor, RejectsBadParametersNamingFieldValueAndRange) {
   EXPECT_EQ(error([](SensorParameters& p) { p.bias[0] = std::nan(""); }),
             "sensor.bias[0]: nan is not a finite number; allowed: a finite number");
   EXPECT_EQ(error([](SensorParameters& p) { p.latency = -0.1; }),
-            "sensor.latency: -0.1 is out of range; allowed: latency >= 0 [s]");
+            "sensor.latency: -0.1 is out of range; allowed: latency >= 0");
   EXPECT_EQ(error([](SensorParameters& p) { p.rate_hz = -1; }),
             "sensor.rate_hz: -1 is out of range; allowed: rate_hz >= 0 (0: a sample every plant "
             "step)");
