@@ -3,9 +3,10 @@
 # tracks eta_d = 0.1 sin(0.1 pi t) under the disturbance d = 0.1 sin(0.2 pi t), with a nominal
 # model 20% smaller than the plant, for the three observer-controller pairs of Table II.
 #
-# This is also the built-in default scenario (compiled into src/scenario.cpp; keep the two
-# identical, tests/test_scenario.cpp checks it). In a scenario file every key is optional and
-# takes the value below, except `controllers`: a file's controllers map replaces this set.
+# This file is also the built-in default scenario (compiled into the library when it is built)
+# and lists every key with its default (tests/test_scenario.cpp checks it against the field
+# lists; docs/scenario-keys.md has the allowed ranges). In a scenario file every key is optional
+# and takes the value below, except `controllers`: a file's controllers map replaces this set.
 # Per-DOF values (x, y, z, psi or u, v, w, r) are a number for all four or a list of four.
 # Numbers may be fractions such as 9/7. Units are SI, angles in rad unless the key says deg.
 
@@ -50,6 +51,9 @@ thrusters:                          # eq. (7) and Table I
 # Section IV: the observer and the controller use every Table I parameter scaled by 0.8
 # ("20% smaller than those used in ROV's model").
 nominal_scale: 0.8
+# Or give the model itself, for a model error that differs per parameter: a block
+# `nominal_vehicle:` with the keys of `vehicle`, in absolute values (a missing key keeps its
+# value in 0.8 x vehicle). nominal_scale must then be left at 0.8: it is not used.
 
 # Section IV: eta_d = 0.1 sin(0.1 pi t) on all four DOF [m, rad].
 # Each DOF: offset + amplitude sin(2 pi frequency_hz t + phase).
@@ -73,9 +77,24 @@ initial:
   eta_hat: 0
   nu_hat: -0.2
 
+# The measured position, what the observer gets instead of eta (docs/sensors.md). Section IV
+# measures eta exactly: this ideal sensor changes nothing. Each sample is eta + bias + noise,
+# rounded to a multiple of `quantization`, delivered `latency` after it is taken and held until
+# the next delivery. Parsed and validated; the simulation does not use it yet.
+sensor:
+  noise_std: 0                      # white Gaussian noise per sample, std [m, rad]
+  bias: 0                           # constant offset [m, rad]
+  quantization: 0                   # resolution [m, rad]; 0: none
+  rate_hz: 0                        # samples per second, 1 / (n step); 0: one every step
+  latency: 0                        # from sampling to delivery [s], a multiple of step
+  seed: 1                           # of the noise: an integer in [0, 2^64 - 1]
+
 # Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc`, which
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
 # (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).
+# A controller runs continuously, as in the paper, unless it has `rate_hz: R` (sampled at R Hz,
+# its command held between samples; optional `substeps: N` and `integrator: rk4 | euler`, see
+# docs/kernel.md).
 controllers:
   antsmc:                           # ASMO (eq. 36) + adaptive NTSMC law (eqs. 37-41)
     observer:
@@ -100,6 +119,7 @@ controllers:
       beta: 1
       k1: 0
       k2: 0
+      phi: 3/7                      # not used: k2 = 0
       gain: 3                       # K
       boundary_layer: 0
   smc:                              # SMO (eq. 62) + SMC (eq. 64)
@@ -112,5 +132,6 @@ controllers:
       beta: 1
       k1: 0
       k2: 0
+      phi: 3/7                      # not used: k2 = 0
       gain: 3
       boundary_layer: 0
