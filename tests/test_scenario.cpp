@@ -275,6 +275,28 @@ TEST(PaperScenario, KeyTableInTheDocsIsCurrent) {
             std::string::npos);
 }
 
+// The fuzzers' dictionary names every key of the field lists (the table's key paths).
+TEST(PaperScenario, FuzzDictionaryHasEveryKey) {
+  const std::string path = source_path("fuzz/scenario.dict");
+  ASSERT_FALSE(path.empty()) << "fuzz/scenario.dict not found; define ROVSMC_SOURCE_DIR";
+  const std::string dictionary = read_text(path);
+  const std::string table = scenario_keys_markdown();
+  std::size_t keys = 0;
+  for (std::size_t at = table.find("\n| `"); at != std::string::npos;
+       at = table.find("\n| `", at + 1)) {
+    const std::size_t start = at + 4;
+    const std::string key_path = table.substr(start, table.find('`', start) - start);
+    std::stringstream parts(key_path);
+    for (std::string part; std::getline(parts, part, '.');) {
+      if (part == "NAME" || part == "*") continue;
+      ++keys;
+      EXPECT_NE(dictionary.find("\"" + part + "\""), std::string::npos)
+          << "'" << part << "' (of " << key_path << ") is not in " << path;
+    }
+  }
+  EXPECT_GT(keys, 80u);
+}
+
 // One rule set: a value the scenario refuses, the kernel and the C API refuse with the same
 // allowed range (the scenario once required weight > 0 where the kernel took weight >= 0).
 TEST(PaperScenario, EveryEntryPointUsesTheSameRules) {
