@@ -407,14 +407,15 @@ void Reader::check_multiple(std::string_view path, double value, double step) co
 // the plant and for the nominal model the observer and the controller invert.
 void Reader::check_vehicle(const ClosedLoopParameters& loop) const {
   struct Term {
-    std::string_view added;
+    std::string_view added;  // the key of the added mass (kAddedMass)
     std::string_view rigid;
     std::string_view formula;
   };
-  constexpr Term kTerms[kDof] = {{"X_udot", "mass", "m - X_udot"},
-                                 {"Y_vdot", "mass", "m - Y_vdot"},
-                                 {"Z_wdot", "mass", "m - Z_wdot"},
-                                 {"N_rdot", "inertia_z", "I_z - N_rdot"}};
+  const std::array<std::string_view, kDof>& added = kAddedMass.names;
+  const Term kTerms[kDof] = {{added[0], "mass", "m - X_udot"},
+                             {added[1], "mass", "m - Y_vdot"},
+                             {added[2], "mass", "m - Z_wdot"},
+                             {added[3], "inertia_z", "I_z - N_rdot"}};
   const VehicleParameters nominal = nominal_parameters(loop);
   // nominal_scale x plant can overflow a parameter that is finite in the plant (a nominal
   // block's values are read as finite numbers).

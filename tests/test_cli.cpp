@@ -103,6 +103,16 @@ TEST(Cli, ShippedPaperScenarioEqualsBuiltIn) {
   EXPECT_EQ(builtin.output, shipped.output);
 }
 
+// `rovsmc scenario --keys` prints docs/scenario-keys.md, byte for byte.
+TEST(Cli, ScenarioKeysPrintsTheKeyTableOfTheDocs) {
+  const Result r = rovsmc("scenario --keys");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(std::string(ROVSMC_SOURCE_DIR) + "/docs/scenario-keys.md", std::ios::binary);
+  std::stringstream doc;
+  doc << in.rdbuf();
+  EXPECT_EQ(r.output, doc.str());
+}
+
 TEST(Cli, CheckAcceptsAGoodFile) {
   const Result r = rovsmc(std::string("check ") + ROVSMC_SOURCE_DIR + "/scenarios/paper.yaml");
   EXPECT_EQ(r.status, 0) << r.output;

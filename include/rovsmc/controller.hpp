@@ -44,7 +44,10 @@ struct ControllerKernelParameters {
 };
 
 /// Throws std::invalid_argument naming the first invalid field, its value and the allowed
-/// range, e.g. "ControllerKernelParameters.period: -1 is out of range; allowed: period > 0".
+/// range, e.g. "ControllerKernelParameters.period: -1 is out of range; allowed: period > 0 [s]".
+/// The nominal vehicle, thrusters and controller take the scenario's ranges and messages
+/// (docs/scenario-keys.md), e.g. "...nominal_vehicle.weight: 0 is out of range; allowed:
+/// weight > 0"; a non-finite value "is not a finite number".
 void validate(const ControllerKernelParameters& parameters);
 
 /// The result of one update: what to apply and what the controller believes.
