@@ -2,7 +2,8 @@
 // its fields once here -- YAML key, unit, allowed range (with its message) and meaning; the
 // default is the struct's in-class default -- in the spirit of Drake's Serialize(Archive*).
 // One list drives reading (scenario_reader.cpp), writing (scenario_writer.cpp), the unknown-key
-// did-you-mean, the kernel's and the C API's validation (controller.cpp, c_api.cpp) and
+// did-you-mean, the checks of values built in C++ (RangeCheck: the kernel's validate(), the
+// sensor's sensor_problem(), the C API), the study's key lookup (study_spec.cpp) and
 // docs/scenario-keys.md (`rovsmc scenario --keys`).
 //
 // `fields(archive, parameters)` calls, in file order, one archive operation per field:
@@ -10,6 +11,7 @@
 //   flag(Field, bool&)                true or false       integer(Field, uint64&)  the seed
 //   count(Field, int&)                substeps            choice(Field, Integrator&)
 //   gain(Field, GainLaw&)             fixed or adaptive   section(key, visit)    a sub-map
+// and, for the whole scenario only, nominal_vehicle(key, loop) and controllers(key, list).
 // `parameters` is const for the archives that only look (writer, validator, documentation).
 // Adding a scalar key is one line in the struct's list (and its line in scenarios/paper.yaml).
 #pragma once
