@@ -24,9 +24,8 @@ namespace {
 
 Metrics antsmc_with(const std::vector<std::string>& overrides) {
   const Scenario scenario = default_scenario_with(overrides);
-  ClosedLoopParameters p = scenario.loop;
-  p.controller = scenario.find("antsmc")->parameters;
-  const SimulationResult result = simulate(ClosedLoop(p), scenario.initial, scenario.simulation);
+  const SimulationResult result = simulate(ClosedLoop(scenario.loop_for(*scenario.find("antsmc"))),
+                                           scenario.initial, scenario.simulation);
   EXPECT_TRUE(result.ok);
   return result.metrics;
 }

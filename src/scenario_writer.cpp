@@ -1,0 +1,208 @@
+// The scenario writer: to_yaml (every key explicit, written with YAML::Emitter, the library's
+// one YAML emitter) and the table of keys of docs/scenario-keys.md, both driven by the field
+// lists (scenario_fields.hpp).
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+
+#include "rovsmc/scenario.hpp"
+#include "scenario_fields.hpp"
+#include "scenario_tree.hpp"
+
+namespace rovsmc {
+
+namespace {
+
+using namespace detail;
+
+// The shortest text of a 4-vector, for the key table: one number when the four are the same.
+std::string vec4_text(const Vec4& v) {
+  if (same_on_every_dof(v)) return number_text(v[0]);
+  return "[" + number_text(v[0]) + ", " + number_text(v[1]) + ", " + number_text(v[2]) + ", " +
+         number_text(v[3]) + "]";
+}
+
+std::string gain_text(const GainLaw& g) {
+  if (!g.adaptive) return vec4_text(g.initial);
+  return "{" + std::string(kGainAdaptive.key) + ": true, " + std::string(kGainRate.key) + ": " +
+         vec4_text(g.rate) + ", " + std::string(kGainLeakage.key) + ": " + vec4_text(g.leakage) +
+         ", " + std::string(kGainInitial.key) + ": " + vec4_text(g.initial) + "}";
+}
+
+// The archive that writes the fields into a YAML::Emitter: block maps, a 4-vector as one number
+// or a flow list, an adaptive gain as a flow map, numbers in number_text's shortest form.
+class FieldWriter {
+ public:
+  FieldWriter(YAML::Emitter& out, double step) : out_(out), step_(step) {}
+
+  void number(const Field& f, double v) { key(f.key) << number_text(v); }
+  void per_dof(const Field& f, const Vec4& v) {
+    key(f.key);
+    vec4(v);
+  }
+  void flag(const Field& f, bool v) { key(f.key) << (v ? "true" : "false"); }
+  void integer(const Field& f, std::uint64_t v) { key(f.key) << std::to_string(v); }
+  void count(const Field& f, int v) { key(f.key) << std::to_string(v); }
+  void choice(const Field& f, Integrator v) { key(f.key) << name(v); }
+  void gain(const Field& f, const GainLaw& g) {
+    if (!g.adaptive) return per_dof(f, g.initial);
+    key(f.key) << YAML::Flow << YAML::BeginMap;
+    flag(kGainAdaptive, true);
+    per_dof(kGainRate, g.rate);
+    per_dof(kGainLeakage, g.leakage);
+    per_dof(kGainInitial, g.initial);
+    out_ << YAML::EndMap;
+  }
+  template <class Visit>
+  void section(std::string_view name, Visit&& visit) {
+    key(name) << YAML::BeginMap;
+    visit(*this);
+    out_ << YAML::EndMap;
+  }
+  void nominal_vehicle(std::string_view name, const ClosedLoopParameters& loop) {
+    if (!loop.nominal_vehicle) return;
+    out_ << YAML::Newline
+         << YAML::Comment("The observer/controller model (nominal_scale is not used):");
+    section(name, [&](auto& a) { fields(a, *loop.nominal_vehicle); });
+  }
+  void controllers(std::string_view name, const std::vector<NamedController>& list) {
+    key(name) << YAML::BeginMap;
+    for (const NamedController& c : list) {
+      // Names are [A-Za-z0-9_-]+; the emitter quotes "null" and the like, a leading '-' is quoted
+      // here (a plain "-x" key reads back the same, but stays quoted as it always was).
+      out_ << YAML::Key;
+      if (c.name.front() == '-') out_ << YAML::DoubleQuoted;
+      out_ << c.name << YAML::Value << YAML::BeginMap;
+      fields(*this, c.parameters);
+      if (c.sampling.sampled()) {  // continuous controllers have no rate_hz key
+        ControllerSampling resolved = c.sampling;
+        resolved.substeps = c.sampling.resolved_substeps(step_);
+        fields(*this, resolved);
+      }
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndMap;
+  }
+
+ private:
+  YAML::Emitter& key(std::string_view name) {
+    return out_ << YAML::Key << std::string(name) << YAML::Value;
+  }
+  void vec4(const Vec4& v) {
+    if (same_on_every_dof(v)) {
+      out_ << number_text(v[0]);
+      return;
+    }
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < kDof; ++i) out_ << number_text(v[i]);
+    out_ << YAML::EndSeq;
+  }
+
+  YAML::Emitter& out_;
+  double step_;  // simulation.step, for a sampled controller's resolved substeps
+};
+
+// The archive that writes one Markdown table row per key: key, unit, default, allowed.
+class KeyTable {
+ public:
+  KeyTable(std::string& out, std::string prefix, bool from_preset)
+      : out_(out), prefix_(std::move(prefix)), from_preset_(from_preset) {}
+
+  // A default outside the allowed range (a sampled controller's rate_hz) means "not given".
+  void number(const Field& f, double v) {
+    row(f, f.rule.accepts(v) ? number_text(v) : "absent", range(f));
+  }
+  void per_dof(const Field& f, const Vec4& v) { row(f, vec4_text(v), range(f) + ", per DOF"); }
+  void flag(const Field& f, bool v) { row(f, v ? "true" : "false", "true or false"); }
+  void integer(const Field& f, std::uint64_t v) { row(f, std::to_string(v), range(f)); }
+  void count(const Field& f, int v) {
+    row(f, v == 0 ? "period / step" : std::to_string(v), range(f));
+  }
+  void choice(const Field& f, Integrator v) { row(f, name(v), range(f)); }
+  void gain(const Field& f, const GainLaw& g) {
+    row(f, gain_text(g), range(f) + ", per DOF (fixed), or a map of the keys below");
+    KeyTable sub(out_, join(prefix_, f.key), from_preset_);
+    sub.flag(kGainAdaptive, g.adaptive);
+    sub.per_dof(kGainRate, g.rate);
+    sub.per_dof(kGainLeakage, g.leakage);
+    sub.per_dof(kGainInitial, g.initial);
+    sub.per_dof(kGainValue, g.initial);
+  }
+  template <class Visit>
+  void section(std::string_view key, Visit&& visit) {
+    KeyTable sub(out_, join(prefix_, key), from_preset_);
+    visit(sub);
+  }
+  void nominal_vehicle(std::string_view key, const ClosedLoopParameters&) {
+    out_ += "| `" + join(prefix_, key) +
+            ".*` | | nominal_scale x vehicle | the keys of `vehicle` | the nominal model itself "
+            "(then nominal_scale stays at its default) |\n";
+  }
+  void controllers(std::string_view key, const std::vector<NamedController>& list) {
+    const std::string prefix = join(prefix_, key) + ".NAME";
+    out_ += "| `" + prefix + ".preset` | | NAME | antsmc, ntsmc or smc | " +
+            "the preset that gives the missing keys |\n";
+    KeyTable sub(out_, prefix, true);
+    fields(sub, list.front().parameters);
+    KeyTable sampling(out_, prefix, false);
+    const ControllerSampling continuous;
+    fields(sampling, continuous);
+  }
+
+ private:
+  // Markdown table cells cannot hold a bare '|'.
+  static std::string cell(std::string_view text) {
+    std::string out;
+    for (char c : text) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  }
+  static std::string range(const Field& f) {
+    const std::string allowed = allowed_text(f.rule, f.key);
+    return allowed.empty() ? "any finite number" : allowed;
+  }
+  void row(const Field& f, const std::string& value, const std::string& allowed) {
+    out_ += "| `" + join(prefix_, f.key) + "` | " + std::string(f.unit) + " | " +
+            (from_preset_ ? "preset" : value) + " | " + allowed + " | " + cell(f.meaning) + " |\n";
+  }
+
+  std::string& out_;
+  std::string prefix_;
+  bool from_preset_;
+};
+
+}  // namespace
+
+std::string to_yaml(const Scenario& s) {
+  YAML::Emitter out;
+  out << YAML::Comment(
+      "Resolved rovsmc scenario: every key explicit, numbers in shortest round-trip form.");
+  out << YAML::BeginMap;
+  FieldWriter writer(out, s.simulation.step);
+  fields(writer, s);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string scenario_keys_markdown() {
+  std::string out =
+      "# Scenario keys\n\n"
+      "Generated by `rovsmc scenario --keys` from the field lists in src/scenario_fields.hpp; "
+      "do not edit\n(tests/test_scenario.cpp fails when this file is stale). Every key is "
+      "optional and takes the\ndefault shown, which is also the value in scenarios/paper.yaml. "
+      "Per-DOF values are one number\nfor all four DOF or a list of four; numbers may be "
+      "fractions such as 9/7. A controller's\nobserver and law keys default to its preset's "
+      "values (Table II). Relations between keys\n(step <= duration, multiples of the step, "
+      "a positive-definite inertia, ...) are checked\nafter the keys; see README.md.\n\n"
+      "| key | unit | default | allowed | meaning |\n"
+      "|---|---|---|---|---|\n";
+  KeyTable table(out, "", false);
+  const Scenario defaults = default_scenario();
+  fields(table, defaults);
+  return out;
+}
+
+}  // namespace rovsmc
