@@ -35,6 +35,7 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # header-only: needed to build, not by consumers
 
 # ---------------------------------------------------------------------------------------------
 # Library
@@ -44,6 +45,7 @@ add_library(rovsmc
   src/control_law.cpp
   src/controller.cpp
   src/csv_log.cpp
+  src/json_text.cpp
   src/metrics.cpp
   src/metrics_json.cpp
   src/observer.cpp
@@ -65,7 +67,8 @@ target_compile_features(rovsmc PUBLIC cxx_std_20)
 target_include_directories(rovsmc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(rovsmc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(rovsmc PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(rovsmc PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME rovsmc)
 
 # Warnings and tuning for this project's own targets only (never global flags).

@@ -197,13 +197,21 @@ class Metrics:
         for key in ("tracking_rms", "tracking_max", "convergence_time",
                     "observer_convergence_time", "velocity_estimate_rms", "tau_total_variation",
                     "final_gain", "final_gamma2"):
-            for d in DOF:
+            for d in self.components(key):
                 self.number("controllers", run, key, d, nullable=True)
         for key in ("thrust_total_variation", "command_total_variation"):
             for u in THRUSTERS:
                 self.number("controllers", run, key, u, nullable=True)
         for key in ("control_energy", "saturation_fraction"):
             self.number("controllers", run, key, nullable=True)
+
+    def components(self, key):
+        """The names of per-DOF metric `key`'s values (x,y,z,psi or u,v,w,r), from metrics.json's
+        metric_schema (the C++ metric list)."""
+        for m in self.data.get("metric_schema", []):
+            if isinstance(m, dict) and m.get("name") == key:
+                return m.get("components", DOF)
+        return DOF
 
     def c(self, run, key, sub=None):
         v = self.data["controllers"][run][key]
@@ -1171,7 +1179,7 @@ class Report:
             for key, unit in self.PER_DOF:
                 for k, run in enumerate(pair):
                     rows.append([f"`{key}` [{unit}]" if k == 0 else "", f"`{run}`"]
-                                + [fmt(self.m.c(run, key, d)) for d in DOF])
+                                + [fmt(self.m.c(run, key, d)) for d in self.m.components(key)])
             out.append(table(["metric", "run", "x", "y", "z", "ψ"], rows))
             rows = []
             for key, unit in self.PER_THRUSTER:

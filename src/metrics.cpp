@@ -1,6 +1,7 @@
 #include "rovsmc/metrics.hpp"
 
 #include <limits>
+#include <type_traits>
 
 namespace rovsmc {
 
@@ -86,6 +87,111 @@ Metrics MetricsAccumulator::finish(const ClosedLoopState& final_state, double en
   m.final_gamma2 = final_state.gamma2();
   m.duration = end_time;
   return m;
+}
+
+}  // namespace rovsmc
+
+namespace rovsmc {
+
+namespace {
+
+// The values of member `Member` of Metrics (a Vec4, a Vec5 or a double) as one span.
+template <auto Member>
+std::span<double> values_of(Metrics& m) {
+  auto& v = m.*Member;
+  if constexpr (std::is_same_v<std::remove_reference_t<decltype(v)>, double>) {
+    return {&v, 1};
+  } else {
+    return {v.data(), static_cast<std::size_t>(v.size())};
+  }
+}
+
+using S = MetricShape;
+constexpr const std::array<std::string_view, kDof>* kNoAxes = nullptr;
+
+const std::array<MetricInfo, 12> kMetrics{{
+    {"tracking_rms", "m, rad", S::kPerDof, &kPositionAxes, "RMS of e = eta - eta_d after settling",
+     &values_of<&Metrics::tracking_rms>},
+    {"tracking_max", "m, rad", S::kPerDof, &kPositionAxes, "max |e| after settling",
+     &values_of<&Metrics::tracking_max>},
+    {"convergence_time", "s", S::kPerDof, &kPositionAxes,
+     "time after which |e| stays below the convergence band; null if never",
+     &values_of<&Metrics::convergence_time>},
+    {"observer_convergence_time", "s", S::kPerDof, &kPositionAxes,
+     "time after which |eta - eta_hat| stays below the observer band; null if never",
+     &values_of<&Metrics::observer_convergence_time>},
+    {"velocity_estimate_rms", "m/s, rad/s", S::kPerDof, &kVelocityAxes,
+     "RMS of nu - nu_hat (body frame) after settling", &values_of<&Metrics::velocity_estimate_rms>},
+    {"tau_total_variation", "N/s, N m/s", S::kPerDof, &kPositionAxes,
+     "total variation per second of tau after settling (chattering index)",
+     &values_of<&Metrics::tau_total_variation>},
+    {"thrust_total_variation", "N/s", S::kPerThruster, kNoAxes,
+     "total variation per second of the actual thrusts after settling",
+     &values_of<&Metrics::thrust_total_variation>},
+    {"command_total_variation", "N/s", S::kPerThruster, kNoAxes,
+     "total variation per second of the thrust commands f_cmd after settling",
+     &values_of<&Metrics::command_total_variation>},
+    {"control_energy", "N^2 s", S::kScalar, kNoAxes,
+     "integral of the sum of squared thrusts over the run", &values_of<&Metrics::control_energy>},
+    {"saturation_fraction", "", S::kScalar, kNoAxes,
+     "fraction of steps with any thrust command at its limit",
+     &values_of<&Metrics::saturation_fraction>},
+    {"final_gain", "m/s^2, rad/s^2", S::kPerDof, &kPositionAxes,
+     "switching gain K (of eq. 40) at the end of the run (constant for fixed gains)",
+     &values_of<&Metrics::final_gain>},
+    {"final_gamma2", "N, N m", S::kPerDof, &kPositionAxes,
+     "observer gain gamma2 (of eq. 36) at the end of the run (constant for fixed gains)",
+     &values_of<&Metrics::final_gamma2>},
+}};
+
+}  // namespace
+
+const char* shape_name(MetricShape shape) {
+  switch (shape) {
+    case MetricShape::kPerDof:
+      return "per_dof";
+    case MetricShape::kPerThruster:
+      return "per_thruster";
+    case MetricShape::kScalar:
+      return "scalar";
+  }
+  return "scalar";
+}
+
+std::vector<std::string> MetricInfo::components(std::size_t count) const {
+  std::vector<std::string> names;
+  switch (shape) {
+    case MetricShape::kPerDof:
+      for (const std::string_view a : *axes) names.emplace_back(a);
+      break;
+    case MetricShape::kPerThruster:
+      for (std::size_t i = 1; i <= count; ++i) names.push_back("u" + std::to_string(i));
+      break;
+    case MetricShape::kScalar:
+      break;
+  }
+  return names;
+}
+
+std::span<const MetricInfo> metric_list() {
+  return kMetrics;
+}
+
+const MetricInfo* find_metric(std::string_view name) {
+  for (const MetricInfo& m : kMetrics) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> metric_columns(const Metrics& m) {
+  std::vector<std::string> columns;
+  for (const MetricInfo& metric : kMetrics) {
+    const std::vector<std::string> components = metric.components(m);
+    if (components.empty()) columns.emplace_back(metric.name);
+    for (const std::string& c : components) columns.push_back(std::string(metric.name) + "_" + c);
+  }
+  return columns;
 }
 
 }  // namespace rovsmc

@@ -24,7 +24,8 @@ add_executable(rovsmc_unit_tests
   test_simulation.cpp
   test_fuzz_inputs.cpp
 )
-target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options)
+target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options
+  nlohmann_json::nlohmann_json)
 # GCC 12 reports Eigen's AVX-512 reductions (maxCoeff) as reading uninitialized lanes, a false
 # positive that -march=native exposes in these tests' Eigen expressions on AVX-512 machines
 # (ROVSMC_ARCH=native).

@@ -2,11 +2,16 @@
 // hand so that every metric has a value known in advance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/metrics.hpp"
+#include "rovsmc/metrics_json.hpp"
 #include "rovsmc/thrusters.hpp"
 
 namespace rovsmc {
@@ -205,6 +210,84 @@ TEST(Metrics, FinalGainsComeFromTheFinalState) {
   const Metrics m = run(five_samples());
   EXPECT_EQ(m.final_gain, Vec4(1.5, 2.5, 3.5, 4.5));
   EXPECT_EQ(m.final_gamma2, Vec4(0.1, 0.2, 0.3, 0.4));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The metric list.
+
+TEST(MetricList, EveryValueOfMetricsIsInTheListExactlyOnce) {
+  // Mark every value through the list; each must land in a distinct member, and together they
+  // must cover Metrics (all but `duration`, a run property).
+  Metrics m;
+  double mark = 1.0;
+  std::size_t count = 0;
+  for (const MetricInfo& metric : metric_list()) {
+    for (double& v : metric.values(m)) {
+      EXPECT_EQ(v, 0.0) << metric.name << ": a value another metric already marked";
+      v = mark++;
+      ++count;
+    }
+  }
+  EXPECT_EQ(count, 8u * kDof + 2u * kThrusters + 2u);
+  EXPECT_EQ(m.tracking_rms[0], 1.0);
+  EXPECT_EQ(m.final_gamma2[3], static_cast<double>(count));
+  EXPECT_EQ(m.control_energy, 1.0 + 6 * kDof + 2 * kThrusters);
+  EXPECT_EQ(m.duration, 0.0);
+}
+
+TEST(MetricList, ColumnsAreUniqueAndNamedByShape) {
+  const std::vector<std::string> columns = metric_columns();
+  EXPECT_EQ(std::set<std::string>(columns.begin(), columns.end()).size(), columns.size());
+  EXPECT_EQ(columns.front(), "tracking_rms_x");
+  EXPECT_EQ(columns.back(), "final_gamma2_psi");
+  EXPECT_NE(std::find(columns.begin(), columns.end(), "velocity_estimate_rms_r"), columns.end());
+  EXPECT_NE(std::find(columns.begin(), columns.end(), "command_total_variation_u5"), columns.end());
+  EXPECT_NE(std::find(columns.begin(), columns.end(), "saturation_fraction"), columns.end());
+  // Per-thruster names follow the count of values (a run-time thruster count later).
+  EXPECT_EQ(find_metric("thrust_total_variation")->components(7).back(), "u7");
+  EXPECT_EQ(find_metric("tracking_max")->components(4),
+            (std::vector<std::string>{"x", "y", "z", "psi"}));
+  EXPECT_TRUE(find_metric("control_energy")->components(1).empty());
+  EXPECT_EQ(find_metric("duration"), nullptr);
+}
+
+TEST(MetricList, DrivesMetricsJson) {
+  RunRecord record;
+  record.name = "antsmc";
+  const auto list = metric_list();
+  double mark = 0.5;
+  for (const MetricInfo& metric : list) {
+    for (double& v : metric.values(record.result.metrics)) v = mark += 1.0;
+  }
+  record.result.metrics.tracking_max[2] = std::nan("");
+  const auto json =
+      nlohmann::json::parse(metrics_json({record}, SimulationSettings(), "paper.yaml"));
+  const auto& run = json["controllers"]["antsmc"];
+  ASSERT_EQ(json["metric_schema"].size(), list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const MetricInfo& metric = list[i];
+    const auto& schema = json["metric_schema"][i];
+    EXPECT_EQ(schema["name"], metric.name);
+    EXPECT_EQ(schema["unit"], metric.unit);
+    EXPECT_EQ(schema["shape"], shape_name(metric.shape));
+    const auto values = metric.values(record.result.metrics);
+    const auto components = schema["components"].get<std::vector<std::string>>();
+    if (metric.shape == MetricShape::kScalar) {
+      EXPECT_TRUE(components.empty());
+      EXPECT_EQ(run[std::string(metric.name)], values[0]);
+      continue;
+    }
+    ASSERT_EQ(components.size(), values.size()) << metric.name;
+    for (std::size_t j = 0; j < values.size(); ++j) {
+      const auto& v = run[std::string(metric.name)][components[j]];
+      if (std::isnan(values[j])) {
+        EXPECT_TRUE(v.is_null());
+      } else {
+        EXPECT_EQ(v, values[j]) << metric.name << "." << components[j];
+      }
+    }
+  }
+  EXPECT_EQ(json["metric_schema"][4]["components"], (nlohmann::json{"u", "v", "w", "r"}));
 }
 
 }  // namespace

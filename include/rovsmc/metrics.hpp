@@ -2,7 +2,12 @@
 // depend on the log interval). "After settling" means samples with t >= settling_time.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "rovsmc/closed_loop.hpp"
 
@@ -28,8 +33,59 @@ struct Metrics {
   // Adaptive gains at the end of the run (constant for fixed gains).
   Vec4 final_gain = Vec4::Zero();    ///< K
   Vec4 final_gamma2 = Vec4::Zero();  ///< gamma2
-  double duration = 0.0;             ///< simulated time covered [s]
+  /// Simulated time covered [s]. A property of the run, not a performance measure: not in
+  /// metric_list() (metrics.json writes it as "simulated_time").
+  double duration = 0.0;
 };
+
+// ---------------------------------------------------------------------------------------------
+// The metric list: every metric of Metrics declared once (name, unit, shape, description and
+// where its values are). metrics.json, the study's runs.csv columns and summaries, and the
+// machine-readable "metric_schema" that the plotting scripts read are all made from it.
+
+/// How a metric's values are laid out.
+enum class MetricShape {
+  kPerDof,       ///< one value per DOF, named by the metric's axes (x,y,z,psi or u,v,w,r)
+  kPerThruster,  ///< one value per thruster, named u1..uN
+  kScalar,       ///< one value
+};
+/// "per_dof", "per_thruster", "scalar".
+const char* shape_name(MetricShape shape);
+
+/// Axis names of a per-DOF metric: earth-fixed position quantities, body-fixed velocities.
+inline constexpr std::array<std::string_view, kDof> kPositionAxes{"x", "y", "z", "psi"};
+inline constexpr std::array<std::string_view, kDof> kVelocityAxes{"u", "v", "w", "r"};
+
+struct MetricInfo {
+  std::string_view name;  ///< key in metrics.json; column (prefix) in runs.csv
+  std::string_view unit;  ///< e.g. "m, rad" (per DOF: position, angle); "" for a fraction
+  MetricShape shape;
+  /// kPerDof: kPositionAxes or kVelocityAxes; otherwise null.
+  const std::array<std::string_view, kDof>* axes;
+  std::string_view description;
+  /// The metric's values in `m` (1 for a scalar, kDof per DOF, one per thruster).
+  std::span<double> (*values_of)(Metrics& m);
+
+  std::span<double> values(Metrics& m) const { return values_of(m); }
+  std::span<const double> values(const Metrics& m) const {
+    return values_of(const_cast<Metrics&>(m));  // read only, through span<const double>
+  }
+  /// The names of the values of a metric with `count` of them: the axes, u1..u<count>, or
+  /// none for a scalar.
+  std::vector<std::string> components(std::size_t count) const;
+  /// The names of its values in `m`.
+  std::vector<std::string> components(const Metrics& m) const {
+    return components(values(m).size());
+  }
+};
+
+/// Every metric, in the order of metrics.json and of runs.csv's metric columns.
+std::span<const MetricInfo> metric_list();
+/// The metric called `name`; null if there is none.
+const MetricInfo* find_metric(std::string_view name);
+/// runs.csv's metric columns for metrics shaped like `m`: NAME for a scalar, NAME_COMPONENT for
+/// every value of the others, in metric_list() order.
+std::vector<std::string> metric_columns(const Metrics& m = Metrics());
 
 /// Streams samples into Metrics. Real-time safe.
 class MetricsAccumulator {
