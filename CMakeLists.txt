@@ -57,6 +57,7 @@ add_library(rovsmc
   src/signals.cpp
   src/simulation.cpp
   src/study.cpp
+  src/study_csv.cpp
   src/study_report.cpp
   src/study_spec.cpp
   src/thrusters.cpp

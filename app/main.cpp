@@ -92,8 +92,10 @@ int main(int argc, char** argv) {
   StudyMergeOptions merge;
   CLI::App* merge_cmd = study_cmd->add_subcommand(
       "merge", "Merge the shards of `rovsmc study --shard I/N` into one study's outputs");
-  merge_cmd->add_option("DIR_OUT", merge.out_dir, "Output directory")->required();
-  merge_cmd->add_option("SHARD_DIR", merge.shard_dirs, "Shard output directories")->required();
+  merge_cmd->add_option("--out", merge.out_dir,
+                        "Output directory (without --out: the first positional, DIR_OUT)");
+  merge_cmd->add_option("SHARD_DIR", merge.shard_dirs,
+                        "[DIR_OUT] SHARD_DIR...: the shard output directories");
   merge_cmd->add_flag("--no-plots", merge.no_plots, "Do not draw DIR/figures");
   merge_cmd->add_flag("--quiet,-q", merge.quiet, "Print nothing on success");
 

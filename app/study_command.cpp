@@ -38,6 +38,9 @@ void error(const std::string& message) {
 void warning(const std::string& message) {
   std::cerr << "rovsmc: warning: " << message << '\n';
 }
+void note(const std::string& message) {
+  std::cerr << "rovsmc: note: " << message << '\n';
+}
 
 bool read_file(const std::string& path, std::string& out) {
   std::ifstream in(path, std::ios::binary);
@@ -125,36 +128,47 @@ void plot(const std::string& dir, bool quiet) {
 }
 
 struct Counts {
-  long long ok = 0, diverged = 0, failed = 0;
+  long long ok = 0, diverged = 0, failed = 0, interrupted = 0;
 };
-Counts count(const std::vector<RunRow>& rows) {
+Counts count(const std::vector<StudyRun>& runs) {
   Counts c;
-  for (const RunRow& r : rows) {
-    if (r.status == "ok") {
-      ++c.ok;
-    } else if (r.status == "diverged") {
-      ++c.diverged;
-    } else {
-      ++c.failed;
+  for (const StudyRun& r : runs) {
+    switch (r.status) {
+      case StudyRun::Status::kOk:
+        ++c.ok;
+        break;
+      case StudyRun::Status::kDiverged:
+        ++c.diverged;
+        break;
+      case StudyRun::Status::kFailed:
+        ++c.failed;
+        break;
+      case StudyRun::Status::kInterrupted:
+        ++c.interrupted;
+        break;
     }
   }
   return c;
 }
 
-// The outputs of a complete (or interrupted) study from its sorted rows.
-int finish(const Study& study, const std::vector<RunRow>& rows, const std::string& dir,
+// The worst runs' time series, DIR/worst/sampleI_CONTROLLER.csv.
+void write_worst(const Study& study, const std::vector<StudyRun>& runs, const fs::path& worst) {
+  for (const StudyRun* r : worst_runs(study, runs)) {
+    rerun_with_log(
+        study, r->sample, r->controller,
+        (worst / ("sample" + std::to_string(r->sample) + "_" + r->controller + ".csv")).string());
+  }
+}
+
+// The outputs of a complete (or interrupted) study from its sorted runs.
+int finish(const Study& study, const std::vector<StudyRun>& runs, const std::string& dir,
            bool partial, bool quiet, bool no_plots) {
   try {
-    write_study_outputs(study, rows, dir, partial);
+    write_study_outputs(study, runs, dir, partial);
     if (!partial && study.keep_worst > 0) {
       const fs::path worst = fs::path(dir) / "worst";
       if (!make_directory(worst)) return kExitOutputError;
-      for (const RunRow* r : worst_runs(study, rows)) {
-        rerun_with_log(
-            study, r->sample, r->controller,
-            (worst / ("sample" + std::to_string(r->sample) + "_" + r->controller + ".csv"))
-                .string());
-      }
+      write_worst(study, runs, worst);
     }
   } catch (const OutputError& e) {
     error(e.what());
@@ -163,11 +177,13 @@ int finish(const Study& study, const std::vector<RunRow>& rows, const std::strin
     error(e.what());
     return kExitOutputError;
   }
-  const Counts c = count(rows);
+  const Counts c = count(runs);
   const long long total = study.total_samples() * static_cast<long long>(study.controllers.size());
   if (partial) {
-    error("interrupted: " + std::to_string(rows.size()) + " of " + std::to_string(total) +
-          " runs done; wrote " + (fs::path(dir) / "runs.partial.csv").string() + " and " +
+    const long long done = static_cast<long long>(runs.size()) - c.interrupted;
+    error("interrupted: " + std::to_string(done) + " of " + std::to_string(total) + " runs done, " +
+          std::to_string(c.interrupted) + " stopped in flight (status interrupted); wrote " +
+          (fs::path(dir) / "runs.partial.csv").string() + " and " +
           (fs::path(dir) / "summary.partial.md").string() + " (marked partial)");
     return interrupted_exit_status();
   }
@@ -176,7 +192,7 @@ int finish(const Study& study, const std::vector<RunRow>& rows, const std::strin
     std::printf(
         "%lld runs: %lld ok, %lld diverged, %lld failed; wrote %s/runs.csv, summary.json, "
         "summary.md\n",
-        static_cast<long long>(rows.size()), c.ok, c.diverged, c.failed, dir.c_str());
+        static_cast<long long>(runs.size()), c.ok, c.diverged, c.failed, dir.c_str());
   }
   return kExitOk;
 }
@@ -204,29 +220,161 @@ bool under_mpi_launcher() {
   return false;
 }
 
-}  // namespace
-
-int study_command(const StudyOptions& options) {
+// The study with the command line's --samples, --shard and --threads checked.
+struct Invocation {
   Study study;
   int shard = 1, shards = 1;
-  try {
-    study = load_study(options.file);
-    if (options.samples < 0) {
+};
+Invocation load(const StudyOptions& options) {
+  Invocation run;
+  run.study = load_study(options.file);
+  if (options.samples != StudyOptions::kSamplesOfTheFile) {
+    if (options.samples < 1) {
       throw StudyError("--samples " + std::to_string(options.samples) +
                        ": out of range; allowed: N >= 1");
     }
-    if (options.samples > 0) study.samples = options.samples;
-    if (!options.shard.empty() && !parse_shard(options.shard, shard, shards)) {
-      throw StudyError("--shard " + options.shard + ": allowed: I/N with 1 <= I <= N");
+    run.study.samples = options.samples;
+  }
+  if (!options.shard.empty() && !parse_shard(options.shard, run.shard, run.shards)) {
+    throw StudyError("--shard " + options.shard + ": allowed: I/N with 1 <= I <= N");
+  }
+  if (options.threads < 0) {
+    throw StudyError("--threads " + std::to_string(options.threads) +
+                     ": out of range; allowed: 0 (every core) or N >= 1");
+  }
+  return run;
+}
+
+// Worker threads that help: at most one per hardware thread and one per sample to run (a
+// sample's controllers run in turn). Says so when --threads asked for more.
+int worker_threads(const StudyOptions& options, std::size_t samples) {
+  const long long hardware = std::max(1u, std::thread::hardware_concurrency());
+  const long long useful = std::min<long long>(hardware, std::max<long long>(1, samples));
+  if (options.threads == 0) return static_cast<int>(useful);
+  if (options.threads > useful && !options.quiet) {
+    note("--threads " + std::to_string(options.threads) + " clamped to " + std::to_string(useful) +
+         " (" + std::to_string(hardware) + " hardware threads, " + std::to_string(samples) +
+         " samples to run)");
+  }
+  return static_cast<int>(std::min<long long>(options.threads, useful));
+}
+
+// Runs the samples `owned` on `threads` threads, with the progress bar when `progress`. On
+// SIGINT or SIGTERM no sample is started any more and the runs in flight stop (kInterrupted).
+// Returns the runs of every sample started, in the order of `owned`.
+std::vector<StudyRun> run_samples(const Study& study, const std::vector<std::int64_t>& owned,
+                                  int threads, bool progress) {
+  const auto controllers = static_cast<long long>(study.controllers.size());
+  std::vector<std::vector<StudyRun>> results(owned.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<long long> runs_done{0};
+  const auto worker = [&] {
+    while (!interrupted()) {
+      const std::size_t j = next.fetch_add(1);
+      if (j >= owned.size()) return;
+      results[j] = run_sample(study, owned[j], &interrupted);
+      runs_done.fetch_add(controllers);
     }
-    if (options.threads < 0) {
-      throw StudyError("--threads " + std::to_string(options.threads) +
-                       ": out of range; allowed: 0 (every core) or N >= 1");
+  };
+  const long long my_total = static_cast<long long>(owned.size()) * controllers;
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    if (progress) {
+      while (runs_done.load() < my_total && !interrupted()) {
+        draw_progress(runs_done.load(), my_total, elapsed());
+        std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      }
     }
+  }
+  if (progress) {
+    draw_progress(runs_done.load(), my_total, elapsed());
+    std::fprintf(stderr, "\n");
+  }
+  std::vector<StudyRun> runs;
+  for (std::vector<StudyRun>& sample : results) {
+    for (StudyRun& run : sample) runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+#ifdef ROVSMC_HAVE_MPI
+// Rank 0 gathers every rank's runs (as runs.csv rows, read back by column name) and whether
+// any rank was interrupted. Returns false on the other ranks, which are then done.
+bool gather_runs(const Study& study, int rank, int ranks, std::vector<StudyRun>& runs,
+                 bool& stopped) {
+  int local_interrupted = stopped ? 1 : 0, any_interrupted = 0;
+  MPI_Allreduce(&local_interrupted, &any_interrupted, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  stopped = any_interrupted != 0;
+  std::string body;
+  for (const StudyRun& run : runs) body += runs_csv_row(run);
+  const int size = static_cast<int>(body.size());
+  std::vector<int> sizes(static_cast<std::size_t>(ranks));
+  MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<int> offsets(static_cast<std::size_t>(ranks), 0);
+  std::string all;
+  if (rank == 0) {
+    long long sum = 0;
+    for (int r = 0; r < ranks; ++r) {
+      offsets[r] = static_cast<int>(sum);
+      sum += sizes[r];
+    }
+    all.resize(static_cast<std::size_t>(sum));
+  }
+  MPI_Gatherv(body.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
+              MPI_COMM_WORLD);
+  if (rank != 0) return false;
+  runs = read_runs_csv(study, runs_csv_header(study) + all, "(runs of the MPI ranks)");
+  return true;
+}
+#endif
+
+// A shard writes its runs and a manifest for `rovsmc study merge`.
+int write_shard(const StudyOptions& options, const Invocation& invocation,
+                const std::vector<StudyRun>& runs, bool stopped) {
+  try {
+    const std::string csv = runs_csv(invocation.study, runs);
+    const fs::path dir(options.out_dir);
+    if (stopped) {
+      write_file_atomically((dir / "runs.partial.csv").string(), csv);
+      error("interrupted: shard " + options.shard + " incomplete; wrote " +
+            (dir / "runs.partial.csv").string() + " (merge needs complete shards)");
+      return interrupted_exit_status();
+    }
+    fs::path parent = fs::path(options.file).parent_path();
+    if (parent.empty()) parent = ".";
+    std::error_code ec;
+    const std::string directory = fs::absolute(parent, ec).lexically_normal().string();
+    write_file_atomically((dir / "runs.csv").string(), csv);
+    write_file_atomically(
+        (dir / "shard.yaml").string(),
+        shard_manifest(invocation.study, directory, invocation.shard, invocation.shards));
+    if (!options.quiet) {
+      std::printf("shard %d/%d: %zu runs; wrote %s/runs.csv and shard.yaml\n", invocation.shard,
+                  invocation.shards, runs.size(), options.out_dir.c_str());
+    }
+    return kExitOk;
+  } catch (const OutputError& e) {
+    error(e.what());
+    return kExitOutputError;
+  }
+}
+
+}  // namespace
+
+int study_command(const StudyOptions& options) {
+  Invocation invocation;
+  try {
+    invocation = load(options);
   } catch (const StudyError& e) {
     error(e.what());
     return kExitBadInput;
   }
+  const Study& study = invocation.study;
 
   int rank = 0, ranks = 1;
   bool mpi = false;
@@ -253,186 +401,135 @@ int study_command(const StudyOptions& options) {
   {
     std::int64_t position = 0;
     for (std::int64_t i = 0; i < study.total_samples(); ++i) {
-      if (!in_shard(i, shard, shards)) continue;
+      if (!in_shard(i, invocation.shard, invocation.shards)) continue;
       if (position++ % ranks == rank) owned.push_back(i);
     }
   }
   if (rank == 0 && !make_directory(options.out_dir)) return kExitOutputError;
 
-  // SIGINT, SIGTERM: the first stops launching runs (those running finish); the second kills.
+  // SIGINT, SIGTERM: the first stops the runs (those in flight within milliseconds, marked
+  // interrupted); the second kills.
   install_interrupt_handlers();
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = static_cast<int>(std::min<std::int64_t>(
-      options.threads > 0 ? options.threads : hardware, std::max<std::int64_t>(1, owned.size())));
-  const auto controllers = static_cast<long long>(study.controllers.size());
-  std::vector<std::string> lines(owned.size());
-  std::vector<char> done(owned.size(), 0);
-  std::atomic<std::size_t> next{0};
-  std::atomic<long long> runs_done{0};
-  const auto worker = [&] {
-    while (!interrupted()) {
-      const std::size_t j = next.fetch_add(1);
-      if (j >= owned.size()) return;
-      const Sample sample = draw_sample(study, owned[j]);
-      std::string text;
-      for (const StudyRun& run : run_sample(study, owned[j]))
-        text += runs_csv_row(study, sample, run);
-      lines[j] = std::move(text);
-      done[j] = 1;
-      runs_done.fetch_add(controllers);
-    }
-  };
   const bool progress = !options.quiet && rank == 0 && ::isatty(STDERR_FILENO) == 1;
-  const long long my_total = static_cast<long long>(owned.size()) * controllers;
-  const auto start = std::chrono::steady_clock::now();
-  {
-    std::vector<std::jthread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    if (progress) {
-      while (runs_done.load() < my_total && !interrupted()) {
-        draw_progress(
-            runs_done.load(), my_total,
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        std::this_thread::sleep_for(std::chrono::milliseconds(250));
-      }
-    }
-  }
-  if (progress) {
-    draw_progress(runs_done.load(), my_total,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    std::fprintf(stderr, "\n");
-  }
+  std::vector<StudyRun> runs =
+      run_samples(study, owned, worker_threads(options, owned.size()), progress);
   bool stopped = interrupted();
-  std::string body;
-  for (std::size_t j = 0; j < owned.size(); ++j) {
-    if (done[j]) body += lines[j];
-  }
 
 #ifdef ROVSMC_HAVE_MPI
   if (mpi) {
-    // Rank 0 gathers every rank's rows (text) and whether any was interrupted.
-    int local_interrupted = stopped ? 1 : 0, any_interrupted = 0;
-    MPI_Allreduce(&local_interrupted, &any_interrupted, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    stopped = any_interrupted != 0;
-    const int size = static_cast<int>(body.size());
-    std::vector<int> sizes(static_cast<std::size_t>(ranks));
-    MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::vector<int> offsets(static_cast<std::size_t>(ranks), 0);
-    std::string all;
-    if (rank == 0) {
-      long long sum = 0;
-      for (int r = 0; r < ranks; ++r) {
-        offsets[r] = static_cast<int>(sum);
-        sum += sizes[r];
-      }
-      all.resize(static_cast<std::size_t>(sum));
-    }
-    MPI_Gatherv(body.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
-                MPI_COMM_WORLD);
-    if (rank != 0) return stopped ? interrupted_exit_status() : kExitOk;
-    body = std::move(all);
-  }
-#endif
-
-  std::vector<RunRow> rows;
-  try {
-    rows = parse_runs_csv(study, runs_csv_header(study) + body, "(rows)");
-  } catch (const StudyError& e) {
-    error(std::string("internal: ") + e.what());
-    return kExitOutputError;
-  }
-  sort_rows(study, rows);
-
-  if (!options.shard.empty()) {
-    // A shard writes its rows and a manifest for `rovsmc study merge`.
     try {
-      std::string csv = runs_csv_header(study);
-      for (const RunRow& r : rows) csv += r.line;
-      const fs::path dir(options.out_dir);
-      if (stopped) {
-        write_file_atomically((dir / "runs.partial.csv").string(), csv);
-        error("interrupted: shard " + options.shard + " incomplete; wrote " +
-              (dir / "runs.partial.csv").string() + " (merge needs complete shards)");
-        return interrupted_exit_status();
+      if (!gather_runs(study, rank, ranks, runs, stopped)) {
+        return stopped ? interrupted_exit_status() : kExitOk;
       }
-      fs::path parent = fs::path(options.file).parent_path();
-      if (parent.empty()) parent = ".";
-      std::error_code ec;
-      const std::string directory = fs::absolute(parent, ec).lexically_normal().string();
-      write_file_atomically((dir / "runs.csv").string(), csv);
-      write_file_atomically((dir / "shard.yaml").string(),
-                            shard_manifest(study, directory, shard, shards));
-      if (!options.quiet) {
-        std::printf("shard %d/%d: %zu runs; wrote %s/runs.csv and shard.yaml\n", shard, shards,
-                    rows.size(), options.out_dir.c_str());
-      }
-      return kExitOk;
-    } catch (const OutputError& e) {
-      error(e.what());
+    } catch (const StudyError& e) {
+      error(std::string("internal: ") + e.what());
       return kExitOutputError;
     }
   }
-  return finish(study, rows, options.out_dir, stopped, options.quiet, options.no_plots);
+#endif
+  sort_runs(study, runs);
+
+  if (!options.shard.empty()) return write_shard(options, invocation, runs, stopped);
+  return finish(study, runs, options.out_dir, stopped, options.quiet, options.no_plots);
+}
+namespace {
+
+// The shards given to `study merge`: the study (rebuilt from the first manifest) and every run.
+struct Merge {
+  Study study;
+  std::optional<ShardInfo> first;
+  std::set<int> seen;
+  std::vector<StudyRun> runs;
+};
+
+// Reads shard directory `dir` into `merge`, checking it is a complete shard of the same study.
+void read_shard(const std::string& dir, Merge& merge) {
+  const std::string manifest_path = (fs::path(dir) / "shard.yaml").string();
+  std::string text;
+  if (!read_file(manifest_path, text)) {
+    throw StudyError("cannot read " + manifest_path +
+                     " (is it a complete shard of `rovsmc study --shard I/N`?)");
+  }
+  const ShardInfo info = parse_shard_manifest(text, manifest_path);
+  if (!merge.first) {
+    merge.first = info;
+    merge.study = parse_study(info.text, info.source, info.directory);
+    merge.study.samples = info.samples;
+  } else if (info.text != merge.first->text || info.source != merge.first->source ||
+             info.shards != merge.first->shards || info.samples != merge.first->samples) {
+    throw StudyError(manifest_path + ": a shard of another study (or of another --samples)");
+  }
+  if (!merge.seen.insert(info.shard).second) {
+    throw StudyError(manifest_path + ": shard " + std::to_string(info.shard) + " given twice");
+  }
+  const std::string csv_path = (fs::path(dir) / "runs.csv").string();
+  if (!read_file(csv_path, text)) throw StudyError("cannot read " + csv_path);
+  for (StudyRun& r : read_runs_csv(merge.study, text, csv_path)) {
+    if (!in_shard(r.sample, info.shard, info.shards)) {
+      throw StudyError(csv_path + ": sample " + std::to_string(r.sample) +
+                       " does not belong to shard " + std::to_string(info.shard) + "/" +
+                       std::to_string(info.shards));
+    }
+    if (r.status == StudyRun::Status::kInterrupted) {
+      throw StudyError(csv_path + ": sample " + std::to_string(r.sample) + ", " + r.controller +
+                       ": an interrupted run; run shard " + std::to_string(info.shard) + "/" +
+                       std::to_string(info.shards) + " again");
+    }
+    merge.runs.push_back(std::move(r));
+  }
 }
 
+// Every shard there, every run once.
+void check_complete(Merge& merge) {
+  const int shards = merge.first->shards;
+  if (static_cast<int>(merge.seen.size()) != shards) {
+    std::string missing;
+    for (int s = 1; s <= shards; ++s) {
+      if (!merge.seen.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
+    }
+    throw StudyError("study merge: missing shard(s) " + missing + " of " + std::to_string(shards));
+  }
+  sort_runs(merge.study, merge.runs);
+  const auto same = [](const StudyRun& a, const StudyRun& b) {
+    return a.sample == b.sample && a.controller == b.controller;
+  };
+  const auto twice = std::adjacent_find(merge.runs.begin(), merge.runs.end(), same);
+  if (twice != merge.runs.end()) {
+    throw StudyError("study merge: sample " + std::to_string(twice->sample) + ", " +
+                     twice->controller + " appears twice");
+  }
+  const auto expected =
+      static_cast<std::size_t>(merge.study.total_samples()) * merge.study.controllers.size();
+  if (merge.runs.size() != expected) {
+    throw StudyError("study merge: " + std::to_string(merge.runs.size()) + " runs; expected " +
+                     std::to_string(expected));
+  }
+}
+
+}  // namespace
+
 int study_merge_command(const StudyMergeOptions& options) {
-  Study study;
-  std::vector<RunRow> rows;
+  // The output directory: --out DIR, or the first positional (the original form).
+  std::string out_dir = options.out_dir;
+  std::vector<std::string> shard_dirs = options.shard_dirs;
+  if (out_dir.empty() && !shard_dirs.empty()) {
+    out_dir = shard_dirs.front();
+    shard_dirs.erase(shard_dirs.begin());
+  }
+  Merge merge;
   try {
-    if (options.shard_dirs.empty()) throw StudyError("study merge: no shard directories given");
-    std::optional<ShardInfo> first;
-    std::set<int> seen;
-    for (const std::string& dir : options.shard_dirs) {
-      const std::string manifest_path = (fs::path(dir) / "shard.yaml").string();
-      std::string text;
-      if (!read_file(manifest_path, text)) {
-        throw StudyError("cannot read " + manifest_path +
-                         " (is it a complete shard of `rovsmc study --shard I/N`?)");
-      }
-      const ShardInfo info = parse_shard_manifest(text, manifest_path);
-      if (!first) {
-        first = info;
-        study = parse_study(info.text, info.source, info.directory);
-        study.samples = info.samples;
-      } else if (info.text != first->text || info.source != first->source ||
-                 info.shards != first->shards || info.samples != first->samples) {
-        throw StudyError(manifest_path + ": a shard of another study (or of another --samples)");
-      }
-      if (!seen.insert(info.shard).second) {
-        throw StudyError(manifest_path + ": shard " + std::to_string(info.shard) + " given twice");
-      }
-      const std::string csv_path = (fs::path(dir) / "runs.csv").string();
-      if (!read_file(csv_path, text)) throw StudyError("cannot read " + csv_path);
-      for (RunRow& r : parse_runs_csv(study, text, csv_path)) {
-        if (!in_shard(r.sample, info.shard, info.shards)) {
-          throw StudyError(csv_path + ": sample " + std::to_string(r.sample) +
-                           " does not belong to shard " + std::to_string(info.shard) + "/" +
-                           std::to_string(info.shards));
-        }
-        rows.push_back(std::move(r));
-      }
+    if (out_dir.empty()) {
+      throw StudyError("study merge: no output directory; give --out DIR (or DIR_OUT first)");
     }
-    if (static_cast<int>(seen.size()) != first->shards) {
-      std::string missing;
-      for (int s = 1; s <= first->shards; ++s) {
-        if (!seen.count(s)) missing += (missing.empty() ? "" : ", ") + std::to_string(s);
-      }
-      throw StudyError("study merge: missing shard(s) " + missing + " of " +
-                       std::to_string(first->shards));
-    }
-    const auto expected =
-        static_cast<std::size_t>(study.total_samples()) * study.controllers.size();
-    if (rows.size() != expected) {
-      throw StudyError("study merge: " + std::to_string(rows.size()) + " rows; expected " +
-                       std::to_string(expected));
-    }
+    if (shard_dirs.empty()) throw StudyError("study merge: no shard directories given");
+    for (const std::string& dir : shard_dirs) read_shard(dir, merge);
+    check_complete(merge);
   } catch (const StudyError& e) {
     error(e.what());
     return kExitBadInput;
   }
-  sort_rows(study, rows);
-  if (!make_directory(options.out_dir)) return kExitOutputError;
-  return finish(study, rows, options.out_dir, false, options.quiet, options.no_plots);
+  if (!make_directory(out_dir)) return kExitOutputError;
+  return finish(merge.study, merge.runs, out_dir, false, options.quiet, options.no_plots);
 }
 
 }  // namespace rovsmc::cli

@@ -1,15 +1,18 @@
 // `rovsmc study`: Monte Carlo and sweep studies on every core, across shards or MPI ranks.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace rovsmc::cli {
 
 struct StudyOptions {
+  /// `samples` when --samples is not given: the study file's count.
+  static constexpr long long kSamplesOfTheFile = std::numeric_limits<long long>::min();
   std::string file;
-  long long samples = 0;  ///< 0: the study file's count
-  int threads = 0;        ///< 0: every hardware thread
+  long long samples = kSamplesOfTheFile;  ///< N >= 1
+  int threads = 0;  ///< 0: every hardware thread; clamped to the hardware threads and samples
   std::string out_dir = "results/study";
   std::string shard;  ///< "I/N", empty for all samples
   bool quiet = false;
@@ -17,8 +20,8 @@ struct StudyOptions {
 };
 
 struct StudyMergeOptions {
-  std::string out_dir;
-  std::vector<std::string> shard_dirs;
+  std::string out_dir;                  ///< --out; empty: the first of `shard_dirs` is it
+  std::vector<std::string> shard_dirs;  ///< the positionals
   bool quiet = false;
   bool no_plots = false;
 };

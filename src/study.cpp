@@ -2,19 +2,7 @@
 // results (StudyRun) that the reports are made from.
 #include "rovsmc/study.hpp"
 
-#include <yaml-cpp/yaml.h>
-
-#include <algorithm>
-#include <array>
-#include <cerrno>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <numbers>
-#include <sstream>
-#include <system_error>
+#include <optional>
 
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/csv_log.hpp"
@@ -30,15 +18,39 @@ const char* status_name(StudyRun::Status status) {
       return "diverged";
     case StudyRun::Status::kFailed:
       return "failed";
+    case StudyRun::Status::kInterrupted:
+      return "interrupted";
   }
   return "failed";
 }
 
+std::optional<StudyRun::Status> parse_status(const std::string& name) {
+  for (const auto s : {StudyRun::Status::kOk, StudyRun::Status::kDiverged,
+                       StudyRun::Status::kFailed, StudyRun::Status::kInterrupted}) {
+    if (name == status_name(s)) return s;
+  }
+  return std::nullopt;
+}
+
 namespace {
-StudyRun run_controller(const Scenario& scenario, std::int64_t sample, const std::string& name,
+
+// Logs nothing; asks `stop` whether to stop (simulate() polls it every kStopPollSteps steps,
+// the mechanism that stops `rovsmc run` on SIGINT).
+class StopOnlySink final : public LogSink {
+ public:
+  explicit StopOnlySink(StopRequest stop) : stop_(stop) {}
+  void write(const LogRow&) override {}
+  bool stop_requested() const override { return stop_(); }
+
+ private:
+  StopRequest stop_;
+};
+
+StudyRun run_controller(const Scenario& scenario, const Sample& sample, const std::string& name,
                         LogSink* sink) {
   StudyRun run;
-  run.sample = sample;
+  run.sample = sample.index;
+  run.values = sample.values;
   run.controller = name;
   const NamedController* c = scenario.find(name);
   if (c == nullptr) {
@@ -54,6 +66,9 @@ StudyRun run_controller(const Scenario& scenario, std::int64_t sample, const std
     const SimulationResult result = simulate(loop, scenario.initial, scenario.simulation, sink);
     if (result.ok) {
       run.metrics = result.metrics;
+    } else if (result.interrupted) {
+      run.status = StudyRun::Status::kInterrupted;
+      run.reason = "stopped at t = " + format_double(result.final_time) + " s";
     } else {
       run.status = StudyRun::Status::kDiverged;
       run.reason = "at t = " + format_double(result.fault.time) +
@@ -70,7 +85,7 @@ StudyRun run_controller(const Scenario& scenario, std::int64_t sample, const std
 }
 }  // namespace
 
-std::vector<StudyRun> run_sample(const Study& study, std::int64_t index) {
+std::vector<StudyRun> run_sample(const Study& study, std::int64_t index, StopRequest stop) {
   const Sample sample = draw_sample(study, index);
   std::vector<StudyRun> runs;
   Scenario scenario;
@@ -78,21 +93,28 @@ std::vector<StudyRun> run_sample(const Study& study, std::int64_t index) {
     scenario = sample_scenario(study, sample);
   } catch (const ScenarioError& e) {
     for (const std::string& c : study.controllers) {
-      runs.push_back({index, c, StudyRun::Status::kFailed, e.what(), {}});
+      runs.push_back({index, sample.values, c, StudyRun::Status::kFailed, e.what(), {}});
     }
     return runs;
   }
+  std::optional<StopOnlySink> sink;
+  if (stop != nullptr) sink.emplace(stop);
   for (const std::string& c : study.controllers) {
-    runs.push_back(run_controller(scenario, index, c, nullptr));
+    if (!runs.empty() && runs.back().status == StudyRun::Status::kInterrupted) {
+      runs.push_back({index, sample.values, c, StudyRun::Status::kInterrupted, "not started", {}});
+    } else {
+      runs.push_back(run_controller(scenario, sample, c, sink ? &*sink : nullptr));
+    }
   }
   return runs;
 }
 
 void rerun_with_log(const Study& study, std::int64_t sample, const std::string& controller,
                     const std::string& csv_path) {
-  const Scenario scenario = sample_scenario(study, draw_sample(study, sample));
+  const Sample drawn = draw_sample(study, sample);
+  const Scenario scenario = sample_scenario(study, drawn);
   CsvLog csv(csv_path);
-  const StudyRun run = run_controller(scenario, sample, controller, &csv);
+  const StudyRun run = run_controller(scenario, drawn, controller, &csv);
   if (run.status == StudyRun::Status::kOk) {
     csv.commit();
   } else {

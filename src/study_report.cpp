@@ -1,22 +1,19 @@
-// The study's reports: runs.csv, summary.json, summary.md, the worst runs, shard manifests.
+// The study's reports from typed runs: summary.json, summary.md, the worst runs, shard manifests.
 #include "rovsmc/study.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <numbers>
-#include <sstream>
+#include <limits>
+#include <span>
 #include <system_error>
 
-#include "rovsmc/closed_loop.hpp"
-#include "rovsmc/csv_log.hpp"
+#include "json_text.hpp"
 #include "rovsmc/output_file.hpp"
 
 namespace rovsmc {
@@ -24,145 +21,72 @@ namespace rovsmc {
 namespace {
 
 namespace fs = std::filesystem;
+using detail::Json;
 
 // ---------------------------------------------------------------------------------------------
-// Metric columns.
+// The summary's main metrics and the spec, named by the metric list.
 
-constexpr std::array<const char*, 4> kDofNames{"x", "y", "z", "psi"};
-constexpr std::array<const char*, 4> kVelocityNames{"u", "v", "w", "r"};
-
-const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    const auto dof = [&](const std::string& base, const std::array<const char*, 4>& suffix) {
-      for (const char* s : suffix) n.push_back(base + "_" + s);
-    };
-    const auto thr = [&](const std::string& base) {
-      for (int j = 1; j <= 5; ++j) n.push_back(base + "_u" + std::to_string(j));
-    };
-    dof("tracking_rms", kDofNames);
-    dof("tracking_max", kDofNames);
-    dof("convergence_time", kDofNames);
-    dof("observer_convergence_time", kDofNames);
-    dof("velocity_estimate_rms", kVelocityNames);
-    dof("tau_total_variation", kDofNames);
-    thr("thrust_total_variation");
-    thr("command_total_variation");
-    n.emplace_back("control_energy");
-    n.emplace_back("saturation_fraction");
-    dof("final_gain", kDofNames);
-    dof("final_gamma2", kDofNames);
-    return n;
-  }();
-  return names;
+const MetricInfo& metric_named(std::string_view name) {
+  const MetricInfo* metric = find_metric(name);
+  assert(metric != nullptr);
+  return *metric;
 }
 
-std::vector<double> metric_values(const Metrics& m) {
-  std::vector<double> v;
-  v.reserve(metric_names().size());
-  const auto add4 = [&](const Vec4& x) {
-    for (int j = 0; j < 4; ++j) v.push_back(x[j]);
-  };
-  const auto add5 = [&](const Vec5& x) {
-    for (int j = 0; j < 5; ++j) v.push_back(x[j]);
-  };
-  add4(m.tracking_rms);
-  add4(m.tracking_max);
-  add4(m.convergence_time);
-  add4(m.observer_convergence_time);
-  add4(m.velocity_estimate_rms);
-  add4(m.tau_total_variation);
-  add5(m.thrust_total_variation);
-  add5(m.command_total_variation);
-  v.push_back(m.control_energy);
-  v.push_back(m.saturation_fraction);
-  add4(m.final_gain);
-  add4(m.final_gamma2);
-  return v;
+// The largest of `values`, the first one when some compare unordered (NaN): as std::max.
+double max_over(std::span<const double> values) {
+  double largest = values[0];
+  for (const double v : values.subspan(1)) {
+    if (largest < v) largest = v;
+  }
+  return largest;
 }
 
-// Column offsets of the metrics the summary uses.
-constexpr std::size_t kTrackingRms = 0;
-constexpr std::size_t kTrackingMax = 4;
-constexpr std::size_t kVelocityRms = 16;
-constexpr std::size_t kTauTv = 20;
-constexpr std::size_t kControlEnergy = 34;
-constexpr std::size_t kSaturation = 35;
-
-double max4(const std::vector<double>& m, std::size_t offset) {
-  return std::max({m[offset], m[offset + 1], m[offset + 2], m[offset + 3]});
-}
-
-// The summary's main metrics of one ok row.
+// A main metric of the summary: a metric, its maximum over the components when not a scalar.
 struct MainMetric {
   const char* name;
-  const char* meaning;
-  double (*value)(const std::vector<double>&);
+  const MetricInfo& metric;
+  double value(const Metrics& m) const { return max_over(metric.values(m)); }
+  std::string meaning() const {
+    const std::string unit = metric.unit.empty() ? "" : " [" + std::string(metric.unit) + "]";
+    const std::string over = metric.shape == MetricShape::kScalar ? "" : "max over DOF of ";
+    return over + std::string(metric.name) + unit;
+  }
 };
-const std::array<MainMetric, 6> kMainMetrics{{
-    {"tracking_rms", "max over DOF of tracking_rms [m, rad]",
-     [](const std::vector<double>& m) { return max4(m, kTrackingRms); }},
-    {"tracking_max", "max over DOF of tracking_max [m, rad]",
-     [](const std::vector<double>& m) { return max4(m, kTrackingMax); }},
-    {"chattering", "max over DOF of tau_total_variation [N/s, N m/s]",
-     [](const std::vector<double>& m) { return max4(m, kTauTv); }},
-    {"velocity_estimate_rms", "max over DOF of velocity_estimate_rms [m/s, rad/s]",
-     [](const std::vector<double>& m) { return max4(m, kVelocityRms); }},
-    {"control_energy", "control_energy [N^2 s]",
-     [](const std::vector<double>& m) { return m[kControlEnergy]; }},
-    {"saturation_fraction", "saturation_fraction",
-     [](const std::vector<double>& m) { return m[kSaturation]; }},
+const std::array<MainMetric, 6>& main_metrics() {
+  static const std::array<MainMetric, 6> metrics{{
+      {"tracking_rms", metric_named("tracking_rms")},
+      {"tracking_max", metric_named("tracking_max")},
+      {"chattering", metric_named("tau_total_variation")},
+      {"velocity_estimate_rms", metric_named("velocity_estimate_rms")},
+      {"control_energy", metric_named("control_energy")},
+      {"saturation_fraction", metric_named("saturation_fraction")},
+  }};
+  return metrics;
+}
+constexpr std::size_t kMainMetricCount = 6;
+
+// A threshold of the study's spec: its key, its text in summary.md, the metric it bounds.
+struct SpecThreshold {
+  const char* key;
+  const char* text;
+  std::optional<double> StudySpec::*threshold;
+  const char* metric;
+};
+constexpr std::array<SpecThreshold, 4> kSpecThresholds{{
+    {"tracking_rms_max", "max-DOF tracking RMS", &StudySpec::tracking_rms_max, "tracking_rms"},
+    {"tracking_max_max", "max-DOF tracking max", &StudySpec::tracking_max_max, "tracking_max"},
+    {"chattering_max", "max-DOF chattering (tau total variation)", &StudySpec::chattering_max,
+     "tau_total_variation"},
+    {"control_energy_max", "control energy", &StudySpec::control_energy_max, "control_energy"},
 }};
 
-bool meets_spec(const StudySpec& spec, const RunRow& row) {
-  if (row.status != "ok") return false;
-  const auto& m = row.metrics;
-  if (spec.tracking_rms_max && !(max4(m, kTrackingRms) <= *spec.tracking_rms_max)) return false;
-  if (spec.tracking_max_max && !(max4(m, kTrackingMax) <= *spec.tracking_max_max)) return false;
-  if (spec.chattering_max && !(max4(m, kTauTv) <= *spec.chattering_max)) return false;
-  if (spec.control_energy_max && !(m[kControlEnergy] <= *spec.control_energy_max)) return false;
+bool meets_spec(const StudySpec& spec, const StudyRun& run) {
+  if (run.status != StudyRun::Status::kOk) return false;
+  for (const SpecThreshold& t : kSpecThresholds) {
+    const std::optional<double>& limit = spec.*t.threshold;
+    if (limit && !(max_over(metric_named(t.metric).values(run.metrics)) <= *limit)) return false;
+  }
   return true;
-}
-
-std::string sanitize(std::string text) {
-  for (char& c : text) {
-    if (c == ',') c = ';';
-    if (c == '"') c = '\'';
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return text;
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma == std::string::npos ? comma : comma - start));
-    if (comma == std::string::npos) return fields;
-    start = comma + 1;
-  }
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out += buffer;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  return std::isfinite(v) ? format_double(v) : "null";
 }
 
 std::string short_number(double v) {
@@ -176,28 +100,28 @@ std::string short_number(double v) {
 struct ControllerStats {
   std::string name;
   std::int64_t runs = 0, ok = 0, diverged = 0, failed = 0, successes = 0;
-  std::array<std::vector<double>, kMainMetrics.size()> values;  // sorted
+  std::array<std::vector<double>, kMainMetricCount> values;  // sorted
 };
 
-std::vector<ControllerStats> statistics(const Study& study, const std::vector<RunRow>& rows) {
+std::vector<ControllerStats> statistics(const Study& study, const std::vector<StudyRun>& runs) {
   std::vector<ControllerStats> stats;
   for (const std::string& c : study.controllers) stats.push_back({c, 0, 0, 0, 0, 0, {}});
-  for (const RunRow& row : rows) {
+  for (const StudyRun& run : runs) {
     auto it = std::find_if(stats.begin(), stats.end(),
-                           [&](const ControllerStats& s) { return s.name == row.controller; });
-    if (it == stats.end()) continue;
+                           [&](const ControllerStats& s) { return s.name == run.controller; });
+    if (it == stats.end() || run.status == StudyRun::Status::kInterrupted) continue;
     ++it->runs;
-    if (row.status == "ok") {
+    if (run.status == StudyRun::Status::kOk) {
       ++it->ok;
-      for (std::size_t k = 0; k < kMainMetrics.size(); ++k) {
-        it->values[k].push_back(kMainMetrics[k].value(row.metrics));
+      for (std::size_t k = 0; k < kMainMetricCount; ++k) {
+        it->values[k].push_back(main_metrics()[k].value(run.metrics));
       }
-    } else if (row.status == "diverged") {
+    } else if (run.status == StudyRun::Status::kDiverged) {
       ++it->diverged;
     } else {
       ++it->failed;
     }
-    if (meets_spec(study.spec, row)) ++it->successes;
+    if (meets_spec(study.spec, run)) ++it->successes;
   }
   for (ControllerStats& s : stats) {
     for (auto& v : s.values) std::sort(v.begin(), v.end());
@@ -205,89 +129,34 @@ std::vector<ControllerStats> statistics(const Study& study, const std::vector<Ru
   return stats;
 }
 
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// runs.csv.
-
-std::string runs_csv_header(const Study& study) {
-  std::string h = "sample";
-  for (const std::string& c : study.value_columns()) h += "," + c;
-  h += ",controller,status,reason";
-  for (const std::string& m : metric_names()) h += "," + m;
-  return h + "\n";
-}
-
-std::string runs_csv_row(const Study&, const Sample& sample, const StudyRun& run) {
-  std::string row = std::to_string(sample.index);
-  for (const std::string& v : sample.values) row += "," + sanitize(v);
-  row += "," + run.controller + "," + status_name(run.status) + "," + sanitize(run.reason);
-  if (run.status == StudyRun::Status::kOk) {
-    for (const double v : metric_values(run.metrics)) {
-      row += ',';
-      append_double(row, v);
-    }
-  } else {
-    row.append(metric_names().size(), ',');
-  }
-  return row + "\n";
-}
-
-std::vector<RunRow> parse_runs_csv(const Study& study, const std::string& text,
-                                   const std::string& source) {
-  std::vector<RunRow> rows;
-  const std::string header = runs_csv_header(study);
-  if (text.compare(0, header.size(), header) != 0) {
-    throw StudyError(source + ":1: the header does not match the study's runs.csv header");
-  }
-  const std::size_t values = study.value_columns().size();
-  const std::size_t fields = 1 + values + 3 + metric_names().size();
-  std::size_t start = header.size();
-  int line_number = 1;
-  while (start < text.size()) {
-    ++line_number;
-    const std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) {
-      throw StudyError(source + ":" + std::to_string(line_number) + ": truncated row");
-    }
-    RunRow row;
-    row.line = text.substr(start, end + 1 - start);
-    const std::vector<std::string> f = split_csv(text.substr(start, end - start));
-    start = end + 1;
-    const std::string where = source + ":" + std::to_string(line_number) + ": ";
-    if (f.size() != fields) {
-      throw StudyError(where + std::to_string(f.size()) + " fields; expected " +
-                       std::to_string(fields));
-    }
-    char* stop = nullptr;
-    row.sample = std::strtoll(f[0].c_str(), &stop, 10);
-    if (f[0].empty() || *stop != '\0' || row.sample < 0) {
-      throw StudyError(where + "bad sample index '" + f[0] + "'");
-    }
-    row.controller = f[1 + values];
-    row.status = f[2 + values];
-    if (row.status == "ok") {
-      for (std::size_t j = 4 + values; j < f.size(); ++j) {
-        row.metrics.push_back(std::strtod(f[j].c_str(), nullptr));
-      }
-    } else if (row.status != "diverged" && row.status != "failed") {
-      throw StudyError(where + "bad status '" + row.status + "'");
-    }
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-void sort_rows(const Study& study, std::vector<RunRow>& rows) {
-  const auto order = [&](const std::string& c) {
-    return std::find(study.controllers.begin(), study.controllers.end(), c) -
-           study.controllers.begin();
-  };
-  std::stable_sort(rows.begin(), rows.end(), [&](const RunRow& a, const RunRow& b) {
-    if (a.sample != b.sample) return a.sample < b.sample;
-    return order(a.controller) < order(b.controller);
+std::int64_t runs_done(const std::vector<StudyRun>& runs) {
+  return std::count_if(runs.begin(), runs.end(), [](const StudyRun& r) {
+    return r.status != StudyRun::Status::kInterrupted;
   });
 }
+
+Json controller_json(const ControllerStats& s) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  Json j;
+  j["runs"] = s.runs;
+  j["ok"] = s.ok;
+  j["diverged"] = s.diverged;
+  j["failed"] = s.failed;
+  j["successes"] = s.successes;
+  j["success_rate"] =
+      s.runs ? static_cast<double>(s.successes) / static_cast<double>(s.runs) : kNaN;
+  for (std::size_t k = 0; k < kMainMetricCount; ++k) {
+    const std::vector<double>& v = s.values[k];
+    j[main_metrics()[k].name] = {{"median", percentile(v, 50)},
+                                 {"p5", percentile(v, 5)},
+                                 {"p95", percentile(v, 95)},
+                                 {"min", v.empty() ? kNaN : v.front()},
+                                 {"max", v.empty() ? kNaN : v.back()}};
+  }
+  return j;
+}
+
+}  // namespace
 
 double percentile(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) return std::nan("");
@@ -298,85 +167,47 @@ double percentile(const std::vector<double>& sorted, double p) {
   return sorted[below] + fraction * (sorted[above] - sorted[below]);
 }
 
-std::string summary_json(const Study& study, const std::vector<RunRow>& rows, bool partial) {
-  const std::vector<ControllerStats> stats = statistics(study, rows);
-  const std::int64_t total =
-      study.total_samples() * static_cast<std::int64_t>(study.controllers.size());
-  std::string j = "{\n";
-  j += "  \"study\": " + json_string(study.source) + ",\n";
-  j += "  \"seed\": " + std::to_string(study.seed) + ",\n";
-  j += "  \"samples\": " + std::to_string(study.total_samples()) + ",\n";
-  j += std::string("  \"partial\": ") + (partial ? "true" : "false") + ",\n";
-  j += "  \"runs_done\": " + std::to_string(rows.size()) + ",\n";
-  j += "  \"runs_total\": " + std::to_string(total) + ",\n";
-  j += "  \"spec\": {";
-  std::string spec;
-  const auto add_spec = [&](const char* name, const std::optional<double>& v) {
-    if (v) spec += std::string(spec.empty() ? "" : ", ") + "\"" + name + "\": " + json_number(*v);
-  };
-  add_spec("tracking_rms_max", study.spec.tracking_rms_max);
-  add_spec("tracking_max_max", study.spec.tracking_max_max);
-  add_spec("chattering_max", study.spec.chattering_max);
-  add_spec("control_energy_max", study.spec.control_energy_max);
-  j += spec + "},\n";
-  j += "  \"sweep\": [";
-  for (std::size_t k = 0; k < study.sweep.size(); ++k) {
-    j += (k ? ", " : "") + json_string(study.sweep[k].key);
+std::string summary_json(const Study& study, const std::vector<StudyRun>& runs, bool partial) {
+  const std::vector<ControllerStats> stats = statistics(study, runs);
+  Json j;
+  j["study"] = study.source;
+  j["seed"] = study.seed;
+  j["samples"] = study.total_samples();
+  j["partial"] = partial;
+  j["runs_done"] = runs_done(runs);
+  j["runs_total"] = study.total_samples() * static_cast<std::int64_t>(study.controllers.size());
+  Json& spec = j["spec"] = Json::object();
+  for (const SpecThreshold& t : kSpecThresholds) {
+    if (const std::optional<double>& v = study.spec.*t.threshold) spec[t.key] = *v;
   }
-  j += "],\n";
-  j += "  \"metrics\": {";
-  for (std::size_t k = 0; k < kMainMetrics.size(); ++k) {
-    j += std::string(k ? ", " : "") + "\"" + kMainMetrics[k].name +
-         "\": " + json_string(kMainMetrics[k].meaning);
-  }
-  j += "},\n";
-  j += "  \"controllers\": {\n";
-  for (std::size_t c = 0; c < stats.size(); ++c) {
-    const ControllerStats& s = stats[c];
-    j += "    " + json_string(s.name) + ": {\n";
-    j += "      \"runs\": " + std::to_string(s.runs) + ", \"ok\": " + std::to_string(s.ok) +
-         ", \"diverged\": " + std::to_string(s.diverged) +
-         ", \"failed\": " + std::to_string(s.failed) + ",\n";
-    j += "      \"successes\": " + std::to_string(s.successes) + ", \"success_rate\": " +
-         json_number(s.runs ? static_cast<double>(s.successes) / static_cast<double>(s.runs)
-                            : std::nan("")) +
-         ",\n";
-    for (std::size_t k = 0; k < kMainMetrics.size(); ++k) {
-      const auto& v = s.values[k];
-      j += std::string("      \"") + kMainMetrics[k].name +
-           "\": {\"median\": " + json_number(percentile(v, 50)) +
-           ", \"p5\": " + json_number(percentile(v, 5)) +
-           ", \"p95\": " + json_number(percentile(v, 95)) +
-           ", \"min\": " + json_number(v.empty() ? std::nan("") : v.front()) +
-           ", \"max\": " + json_number(v.empty() ? std::nan("") : v.back()) + "}" +
-           (k + 1 < kMainMetrics.size() ? ",\n" : "\n");
-    }
-    j += std::string("    }") + (c + 1 < stats.size() ? ",\n" : "\n");
-  }
-  j += "  }\n}\n";
-  return j;
+  Json& sweep = j["sweep"] = Json::array();
+  for (const SweepKey& k : study.sweep) sweep.push_back(k.key);
+  Json& metrics = j["metrics"] = Json::object();
+  for (const MainMetric& m : main_metrics()) metrics[m.name] = m.meaning();
+  Json& controllers = j["controllers"] = Json::object();
+  for (const ControllerStats& s : stats) controllers[s.name] = controller_json(s);
+  j["metric_schema"] = detail::metric_schema_json(Metrics());
+  return detail::json_text(j);
 }
 
-std::string summary_md(const Study& study, const std::vector<RunRow>& rows, bool partial) {
-  const std::vector<ControllerStats> stats = statistics(study, rows);
+std::string summary_md(const Study& study, const std::vector<StudyRun>& runs, bool partial) {
+  const std::vector<ControllerStats> stats = statistics(study, runs);
   const std::int64_t total =
       study.total_samples() * static_cast<std::int64_t>(study.controllers.size());
   std::string m = "# Study " + study.source + "\n\n";
   if (partial) {
-    m += "**PARTIAL: interrupted after " + std::to_string(rows.size()) + " of " +
+    m += "**PARTIAL: interrupted after " + std::to_string(runs_done(runs)) + " of " +
          std::to_string(total) + " runs.**\n\n";
   }
   m += std::to_string(study.total_samples()) + " samples x " +
        std::to_string(study.controllers.size()) + " controllers, seed " +
        std::to_string(study.seed) + ". Spec:";
   std::string spec;
-  const auto add_spec = [&](const char* text, const std::optional<double>& v) {
-    if (v) spec += std::string(spec.empty() ? " " : ", ") + text + " <= " + format_double(*v);
-  };
-  add_spec("max-DOF tracking RMS", study.spec.tracking_rms_max);
-  add_spec("max-DOF tracking max", study.spec.tracking_max_max);
-  add_spec("max-DOF chattering (tau total variation)", study.spec.chattering_max);
-  add_spec("control energy", study.spec.control_energy_max);
+  for (const SpecThreshold& t : kSpecThresholds) {
+    if (const std::optional<double>& v = study.spec.*t.threshold) {
+      spec += std::string(spec.empty() ? " " : ", ") + t.text + " <= " + format_double(*v);
+    }
+  }
   m += (spec.empty() ? std::string(" none (success = status ok)") : spec) + ".\n\n";
   m += "| controller | runs | ok | diverged | failed | success rate |\n|---|---|---|---|---|---|\n";
   for (const ControllerStats& s : stats) {
@@ -392,8 +223,8 @@ std::string summary_md(const Study& study, const std::vector<RunRow>& rows, bool
   m += "\n|---|";
   for (std::size_t c = 0; c < stats.size(); ++c) m += "---|";
   m += "\n";
-  for (std::size_t k = 0; k < kMainMetrics.size(); ++k) {
-    m += std::string("| ") + kMainMetrics[k].name + " |";
+  for (std::size_t k = 0; k < kMainMetricCount; ++k) {
+    m += std::string("| ") + main_metrics()[k].name + " |";
     for (const ControllerStats& s : stats) {
       const auto& v = s.values[k];
       m += " " + short_number(percentile(v, 50)) + " [" + short_number(percentile(v, 5)) + ", " +
@@ -402,35 +233,35 @@ std::string summary_md(const Study& study, const std::vector<RunRow>& rows, bool
     m += "\n";
   }
   m += "\n";
-  for (const MainMetric& mm : kMainMetrics)
-    m += std::string("- `") + mm.name + "`: " + mm.meaning + "\n";
+  for (const MainMetric& mm : main_metrics()) {
+    m += std::string("- `") + mm.name + "`: " + mm.meaning() + "\n";
+  }
   return m;
 }
 
-std::vector<const RunRow*> worst_runs(const Study& study, const std::vector<RunRow>& rows) {
-  std::vector<const RunRow*> ok;
-  for (const RunRow& r : rows) {
-    if (r.status == "ok") ok.push_back(&r);
+std::vector<const StudyRun*> worst_runs(const Study& study, const std::vector<StudyRun>& runs) {
+  std::vector<const StudyRun*> ok;
+  for (const StudyRun& r : runs) {
+    if (r.status == StudyRun::Status::kOk) ok.push_back(&r);
   }
-  // rows are sorted, so a stable sort on descending RMS breaks ties by sample, then controller.
-  std::stable_sort(ok.begin(), ok.end(), [](const RunRow* a, const RunRow* b) {
-    return max4(a->metrics, kTrackingRms) > max4(b->metrics, kTrackingRms);
+  // runs are sorted, so a stable sort on descending RMS breaks ties by sample, then controller.
+  const MainMetric& rms = main_metrics()[0];
+  std::stable_sort(ok.begin(), ok.end(), [&](const StudyRun* a, const StudyRun* b) {
+    return rms.value(a->metrics) > rms.value(b->metrics);
   });
   if (ok.size() > static_cast<std::size_t>(study.keep_worst)) ok.resize(study.keep_worst);
   return ok;
 }
 
-void write_study_outputs(const Study& study, const std::vector<RunRow>& rows,
+void write_study_outputs(const Study& study, const std::vector<StudyRun>& runs,
                          const std::string& directory, bool partial) {
   const fs::path dir(directory);
-  std::string csv = runs_csv_header(study);
-  for (const RunRow& r : rows) csv += r.line;
   const std::string tag = partial ? ".partial" : "";
-  write_file_atomically((dir / ("runs" + tag + ".csv")).string(), csv);
+  write_file_atomically((dir / ("runs" + tag + ".csv")).string(), runs_csv(study, runs));
   write_file_atomically((dir / ("summary" + tag + ".json")).string(),
-                        summary_json(study, rows, partial));
+                        summary_json(study, runs, partial));
   write_file_atomically((dir / ("summary" + tag + ".md")).string(),
-                        summary_md(study, rows, partial));
+                        summary_md(study, runs, partial));
   const std::string other = partial ? "" : ".partial";
   std::error_code ec;
   for (const char* name : {"runs", "summary"}) {

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -286,6 +289,14 @@ TEST(StudyFile, BadFilesAreRejectedWithLocationKeyAndAllowedRange) {
             std::string::npos);
 }
 
+std::vector<rovsmc::StudyRun> run_all(const Study& s) {
+  std::vector<rovsmc::StudyRun> runs;
+  for (std::int64_t i = 0; i < s.total_samples(); ++i) {
+    for (rovsmc::StudyRun& run : rovsmc::run_sample(s, i)) runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
 TEST(StudyRuns, InvalidAndDivergingSamplesAreRecordedNotThrown) {
   // divergence_limit 0.3 stops the run at the first step (the observer filter starts at -0.31);
   // a settling time beyond the duration is an invalid scenario.
@@ -294,23 +305,149 @@ TEST(StudyRuns, InvalidAndDivergingSamplesAreRecordedNotThrown) {
                         "  simulation.divergence_limit: {choice: [1000000, 0.3]}\n"
                         "  simulation.settling_time: {uniform: [0.2, 1.5]}\n");
   std::set<std::string> statuses;
-  std::vector<rovsmc::RunRow> rows;
-  std::string csv = rovsmc::runs_csv_header(s);
-  for (std::int64_t i = 0; i < s.total_samples(); ++i) {
-    for (const rovsmc::StudyRun& run : rovsmc::run_sample(s, i)) {
-      statuses.insert(rovsmc::status_name(run.status));
-      if (run.status != rovsmc::StudyRun::Status::kOk) {
-        EXPECT_FALSE(run.reason.empty());
-      }
-      csv += rovsmc::runs_csv_row(s, rovsmc::draw_sample(s, i), run);
+  const std::vector<rovsmc::StudyRun> runs = run_all(s);
+  for (const rovsmc::StudyRun& run : runs) {
+    statuses.insert(rovsmc::status_name(run.status));
+    if (run.status != rovsmc::StudyRun::Status::kOk) {
+      EXPECT_FALSE(run.reason.empty());
     }
   }
   EXPECT_EQ(statuses, (std::set<std::string>{"ok", "diverged", "failed"}));
-  rows = rovsmc::parse_runs_csv(s, csv, "runs.csv");
-  ASSERT_EQ(rows.size(), 12u);
-  const std::string json = rovsmc::summary_json(s, rows, false);
-  EXPECT_NE(json.find("\"partial\": false"), std::string::npos);
-  EXPECT_NE(json.find("\"runs_done\": 12"), std::string::npos);
+  ASSERT_EQ(runs.size(), 12u);
+  const auto json = nlohmann::json::parse(rovsmc::summary_json(s, runs, false));
+  EXPECT_EQ(json["partial"], false);
+  EXPECT_EQ(json["runs_done"], 12);
+}
+
+TEST(StudyRuns, AStopRequestInterruptsTheRunInFlightAndTheRestOfTheSample) {
+  const Study s = parse(kShort + "controllers: [antsmc, smc]\nsamples: 1\n");
+  const auto runs = rovsmc::run_sample(s, 0, [] { return true; });
+  ASSERT_EQ(runs.size(), 2u);
+  for (const rovsmc::StudyRun& run : runs) {
+    EXPECT_EQ(run.status, rovsmc::StudyRun::Status::kInterrupted);
+  }
+  // simulate() polls every kStopPollSteps = 1024 steps of 0.2 ms.
+  EXPECT_EQ(runs[0].reason, "stopped at t = 0.2048 s");
+  EXPECT_EQ(runs[1].reason, "not started");
+  const auto json = nlohmann::json::parse(rovsmc::summary_json(s, runs, true));
+  EXPECT_EQ(json["runs_done"], 0);
+  EXPECT_EQ(json["controllers"]["antsmc"]["runs"], 0);
+  const auto never = rovsmc::run_sample(s, 0, [] { return false; });
+  EXPECT_EQ(never[0].status, rovsmc::StudyRun::Status::kOk);
+}
+
+// A small study with every status and a value column, for the runs.csv tests.
+const std::string kCsvStudy = kShort +
+                              "controllers: [antsmc, smc]\nsamples: 4\nvary:\n"
+                              "  simulation.divergence_limit: {choice: [1000000, 0.3]}\n";
+
+TEST(RunsCsv, ReadsBackIntoTheSameTypedRunsAndBytes) {
+  const Study s = parse(kCsvStudy);
+  const std::vector<rovsmc::StudyRun> runs = run_all(s);
+  const std::string csv = rovsmc::runs_csv(s, runs);
+  const std::vector<rovsmc::StudyRun> back = rovsmc::read_runs_csv(s, csv, "runs.csv");
+  ASSERT_EQ(back.size(), runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    EXPECT_EQ(back[i].sample, runs[i].sample);
+    EXPECT_EQ(back[i].controller, runs[i].controller);
+    EXPECT_EQ(back[i].status, runs[i].status);
+    EXPECT_EQ(back[i].values, runs[i].values);
+    if (runs[i].status == rovsmc::StudyRun::Status::kOk) {
+      EXPECT_EQ(back[i].metrics.control_energy, runs[i].metrics.control_energy);
+      EXPECT_EQ(back[i].metrics.thrust_total_variation, runs[i].metrics.thrust_total_variation);
+    }
+  }
+  EXPECT_EQ(rovsmc::runs_csv(s, back), csv);
+  EXPECT_EQ(rovsmc::summary_json(s, back, false), rovsmc::summary_json(s, runs, false));
+}
+
+// `csv` with column `a` and column `b` swapped on every line.
+std::string swap_columns(const std::string& csv, std::size_t a, std::size_t b) {
+  std::string out;
+  std::size_t start = 0;
+  while (start < csv.size()) {
+    const std::size_t end = csv.find('\n', start);
+    std::vector<std::string> f;
+    std::size_t p = start;
+    while (true) {
+      const std::size_t comma = csv.find(',', p);
+      if (comma == std::string::npos || comma > end) {
+        f.push_back(csv.substr(p, end - p));
+        break;
+      }
+      f.push_back(csv.substr(p, comma - p));
+      p = comma + 1;
+    }
+    std::swap(f[a], f[b]);
+    for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
+    out += '\n';
+    start = end + 1;
+  }
+  return out;
+}
+
+TEST(RunsCsv, ColumnsAreFoundByNameNotPosition) {
+  const Study s = parse(kCsvStudy);
+  const std::vector<rovsmc::StudyRun> runs = run_all(s);
+  const std::string csv = rovsmc::runs_csv(s, runs);
+  const auto columns = rovsmc::runs_csv_columns(s);
+  const auto at = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) -
+                                    columns.begin());
+  };
+  const std::string swapped = swap_columns(csv, at("control_energy"), at("tracking_rms_x"));
+  ASSERT_NE(swapped, csv);
+  EXPECT_EQ(rovsmc::runs_csv(s, rovsmc::read_runs_csv(s, swapped, "shard/runs.csv")), csv);
+}
+
+std::string read_error(const Study& s, const std::string& csv) {
+  try {
+    rovsmc::read_runs_csv(s, csv, "runs.csv");
+  } catch (const StudyError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(RunsCsv, BadFilesAreRefusedNamingLineAndColumn) {
+  const Study s = parse(kCsvStudy);
+  const std::string csv = rovsmc::runs_csv(s, run_all(s));
+  const std::string header = rovsmc::runs_csv_header(s);
+  // The first ok row of antsmc.
+  const std::size_t ok = csv.rfind('\n', csv.find(",antsmc,ok,")) + 1;
+  const std::string row = csv.substr(ok, csv.find('\n', ok) + 1 - ok);
+  ASSERT_EQ(row.find(",antsmc,ok,"), row.find(',', row.find(',') + 1)) << row;
+  const auto replaced = [&](const std::string& text, const std::string& from,
+                            const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  EXPECT_EQ(read_error(s, ""), "runs.csv:1: no header line (an empty or truncated runs.csv)");
+  EXPECT_NE(read_error(s, replaced(header, ",final_gamma2_psi", "") + row)
+                .find("runs.csv:1: no column 'final_gamma2_psi'"),
+            std::string::npos);
+  EXPECT_NE(read_error(s, replaced(header, "tracking_rms_x", "tracking_rms_q") + row)
+                .find("runs.csv:1: unknown column 'tracking_rms_q'"),
+            std::string::npos);
+  EXPECT_EQ(read_error(s, header + replaced(row, ",antsmc,", ",pid,")),
+            "runs.csv:2: column 'controller' is 'pid'; not a controller of the study");
+  EXPECT_EQ(read_error(s, header + replaced(row, ",ok,", ",fine,")),
+            "runs.csv:2: column 'status' is 'fine'; allowed: ok, diverged, failed, interrupted");
+  EXPECT_EQ(read_error(s, header + "9" + row.substr(row.find(','))),
+            "runs.csv:2: column 'sample' is '9'; allowed: an integer 0..3");
+  const std::size_t last_comma = row.rfind(',');
+  EXPECT_EQ(read_error(s, header + row.substr(0, last_comma) + ",0.1x\n"),
+            "runs.csv:2: column 'final_gamma2_psi' is '0.1x'; allowed: a number (or nan, inf, "
+            "-inf)");
+  EXPECT_EQ(read_error(s, header + row.substr(0, last_comma) + "\n"),
+            "runs.csv:2: " + std::to_string(rovsmc::runs_csv_columns(s).size() - 1) +
+                " fields; expected " + std::to_string(rovsmc::runs_csv_columns(s).size()));
+  EXPECT_EQ(read_error(s, header + row.substr(0, row.size() - 1)),
+            "runs.csv:2: truncated row (no newline)");
+  EXPECT_EQ(read_error(s, header + replaced(row, ",ok,", ",failed,"))
+                .rfind("runs.csv:2: column 'tracking_rms_x' is '", 0),
+            0u);
 }
 
 TEST(StudySummary, PercentilesInterpolateLinearly) {
@@ -326,17 +463,26 @@ TEST(StudySummary, PercentilesInterpolateLinearly) {
 TEST(StudySummary, SuccessMeansOkAndEveryThresholdOnEveryDof) {
   const Study s =
       parse(kShort + "controllers: [antsmc]\nsamples: 1\nspec: {tracking_rms_max: 1}\n");
-  std::string csv = rovsmc::runs_csv_header(s);
-  for (const rovsmc::StudyRun& run : rovsmc::run_sample(s, 0)) {
-    csv += rovsmc::runs_csv_row(s, rovsmc::draw_sample(s, 0), run);
-  }
-  const auto rows = rovsmc::parse_runs_csv(s, csv, "runs.csv");
-  EXPECT_NE(rovsmc::summary_json(s, rows, false).find("\"successes\": 1, \"success_rate\": 1"),
-            std::string::npos);
+  const std::vector<rovsmc::StudyRun> runs = rovsmc::run_sample(s, 0);
+  const auto loose = nlohmann::json::parse(rovsmc::summary_json(s, runs, false));
+  EXPECT_EQ(loose["controllers"]["antsmc"]["successes"], 1);
+  EXPECT_EQ(loose["controllers"]["antsmc"]["success_rate"], 1.0);
   const Study strict =
       parse(kShort + "controllers: [antsmc]\nsamples: 1\nspec: {tracking_rms_max: 1e-9}\n");
-  EXPECT_NE(rovsmc::summary_json(strict, rows, false).find("\"successes\": 0, \"success_rate\": 0"),
-            std::string::npos);
+  const auto tight = nlohmann::json::parse(rovsmc::summary_json(strict, runs, false));
+  EXPECT_EQ(tight["controllers"]["antsmc"]["successes"], 0);
+  EXPECT_EQ(tight["controllers"]["antsmc"]["success_rate"], 0.0);
+}
+
+TEST(StudySummary, NamesTheMainMetricsFromTheMetricList) {
+  const Study s = parse(kShort + "controllers: [antsmc]\nsamples: 1\n");
+  const auto json = nlohmann::json::parse(rovsmc::summary_json(s, rovsmc::run_sample(s, 0), false));
+  EXPECT_EQ(json["metrics"]["chattering"], "max over DOF of tau_total_variation [N/s, N m/s]");
+  EXPECT_EQ(json["metrics"]["saturation_fraction"], "saturation_fraction");
+  EXPECT_EQ(json["metrics"]["control_energy"], "control_energy [N^2 s]");
+  ASSERT_EQ(json["metric_schema"].size(), rovsmc::metric_list().size());
+  EXPECT_EQ(json["metric_schema"][4]["name"], "velocity_estimate_rms");
+  EXPECT_EQ(json["metric_schema"][4]["components"], (nlohmann::json{"u", "v", "w", "r"}));
 }
 
 }  // namespace

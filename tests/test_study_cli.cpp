@@ -90,9 +90,27 @@ TEST(StudyCli, ShardsMergeIntoTheSameBytes) {
       rovsmc("study merge " + (dir / "merged").string() + " " + (dir / "s3").string() + " " +
              (dir / "s1").string() + " " + (dir / "s2").string() + " -q --no-plots");
   ASSERT_EQ(r.status, 0) << r.output;
+  // --out DIR, before or after the shards, is the same as DIR_OUT first.
+  const Result with_out =
+      rovsmc("study merge --out " + (dir / "merged_out").string() + " " + (dir / "s2").string() +
+             " " + (dir / "s3").string() + " " + (dir / "s1").string() + " -q --no-plots");
+  ASSERT_EQ(with_out.status, 0) << with_out.output;
+  const Result out_last =
+      rovsmc("study merge " + (dir / "s1").string() + " " + (dir / "s2").string() + " " +
+             (dir / "s3").string() + " -q --no-plots --out " + (dir / "merged_last").string());
+  ASSERT_EQ(out_last.status, 0) << out_last.output;
   for (const char* f : {"runs.csv", "summary.json", "summary.md"}) {
     EXPECT_EQ(read(dir / "all" / f), read(dir / "merged" / f)) << f;
+    EXPECT_EQ(read(dir / "all" / f), read(dir / "merged_out" / f)) << f;
+    EXPECT_EQ(read(dir / "all" / f), read(dir / "merged_last" / f)) << f;
   }
+  const Result nothing = rovsmc("study merge");
+  EXPECT_EQ(nothing.status, 2);
+  EXPECT_NE(nothing.output.find("no output directory; give --out DIR"), std::string::npos)
+      << nothing.output;
+  const Result no_shards = rovsmc("study merge --out " + (dir / "m4").string());
+  EXPECT_EQ(no_shards.status, 2);
+  EXPECT_NE(no_shards.output.find("no shard directories given"), std::string::npos);
   // A missing or repeated shard is bad input.
   const Result missing = rovsmc("study merge " + (dir / "m2").string() + " " +
                                 (dir / "s1").string() + " " + (dir / "s2").string());
@@ -137,7 +155,61 @@ TEST(StudyCli, BadInputExitsTwoWithTheLocation) {
   EXPECT_EQ(rovsmc("study").status, 2);
   const fs::path study = study_file(dir);
   EXPECT_EQ(rovsmc("study " + study.string() + " --shard 3/2").status, 2);
-  EXPECT_EQ(rovsmc("study " + study.string() + " --samples -1").status, 2);
+  // --samples 0 and -1 are refused alike (0 once silently meant the file's count).
+  for (const char* n : {"0", "-1"}) {
+    const Result samples = rovsmc("study " + study.string() + " --samples " + n);
+    EXPECT_EQ(samples.status, 2);
+    EXPECT_NE(
+        samples.output.find(std::string("--samples ") + n + ": out of range; allowed: N >= 1"),
+        std::string::npos)
+        << samples.output;
+  }
+  const Result threads = rovsmc("study " + study.string() + " --threads -3");
+  EXPECT_EQ(threads.status, 2);
+  EXPECT_NE(threads.output.find("--threads -3: out of range; allowed: 0 (every core) or N >= 1"),
+            std::string::npos);
+}
+
+TEST(StudyCli, ThreadsBeyondWhatHelpsAreClampedAndSaid) {
+  const fs::path dir = fresh_dir("clamp");
+  const fs::path study = study_file(dir);
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  const Result r = rovsmc("study " + study.string() + " --no-plots --samples 1 --threads 100000 " +
+                          "--out " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("rovsmc: note: --threads 100000 clamped to 1 (" +
+                          std::to_string(hardware) + " hardware threads, 1 samples to run)"),
+            std::string::npos)
+      << r.output;
+  const Result quiet =
+      rovsmc("study " + study.string() + " -q --no-plots --samples 1 --threads 100000 --out " +
+             (dir / "quiet").string());
+  ASSERT_EQ(quiet.status, 0);
+  EXPECT_EQ(quiet.output, "");
+  EXPECT_EQ(read(dir / "out" / "runs.csv"), read(dir / "quiet" / "runs.csv"));
+}
+
+// SIGTERM stops the runs in flight, not only the launching of new ones: the model-error study's
+// 3000 runs of 50 s each (minutes) stop within a fraction of a second of the signal, whatever
+// --threads asked for, with the stopped runs marked interrupted.
+TEST(StudyCli, SigtermStopsTheRunsInFlightAtOnce) {
+  const fs::path dir = fresh_dir("sigterm");
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("timeout --preserve-status -s TERM 1.5 " + std::string(ROVSMC_CLI) +
+                       " study " ROVSMC_SOURCE_DIR
+                       "/studies/model_error.yaml --no-plots "
+                       "--threads 100000 --out " +
+                       (dir / "out").string());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, 143) << r.output;
+  EXPECT_LT(seconds, 2.5) << r.output;
+  EXPECT_NE(r.output.find("--threads 100000 clamped to"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stopped in flight (status interrupted)"), std::string::npos) << r.output;
+  const std::string csv = read(dir / "out" / "runs.partial.csv");
+  EXPECT_NE(csv.find(",interrupted,stopped at t = "), std::string::npos);
+  EXPECT_NE(read(dir / "out" / "summary.partial.json").find("\"partial\": true"),
+            std::string::npos);
 }
 
 TEST(StudyCli, SigintLeavesAnExplicitPartialStudy) {
@@ -165,10 +237,17 @@ TEST(StudyCli, SigintLeavesAnExplicitPartialStudy) {
   const std::string json = read(out / "summary.partial.json");
   EXPECT_NE(json.find("\"partial\": true"), std::string::npos);
   EXPECT_NE(json.find("\"runs_total\": 8000"), std::string::npos);
+  // Every run done, and those in flight (at most a sample of two per thread) interrupted.
   const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
-  EXPECT_GT(rows, 0);
+  std::ptrdiff_t stopped = 0;
+  for (std::size_t p = csv.find(",interrupted,"); p != std::string::npos;
+       p = csv.find(",interrupted,", p + 1)) {
+    ++stopped;
+  }
+  EXPECT_GT(rows - stopped, 0);
   EXPECT_LT(rows, 8000);
-  EXPECT_NE(json.find("\"runs_done\": " + std::to_string(rows) + ","), std::string::npos);
+  EXPECT_LE(stopped, 4);
+  EXPECT_NE(json.find("\"runs_done\": " + std::to_string(rows - stopped) + ","), std::string::npos);
   EXPECT_NE(read(out / "summary.partial.md").find("PARTIAL"), std::string::npos);
 }
 

@@ -115,56 +115,71 @@ struct Sample {
 };
 Sample draw_sample(const Study& study, std::int64_t index);
 
-/// The outcome of one (sample, controller) run.
+/// The outcome of one (sample, controller) run: a row of runs.csv, typed.
 struct StudyRun {
-  enum class Status { kOk, kDiverged, kFailed };
+  enum class Status {
+    kOk,
+    kDiverged,
+    kFailed,
+    kInterrupted,  ///< stopped (or not started) because the study was interrupted
+  };
   std::int64_t sample = 0;
+  std::vector<std::string> values;  ///< the sample's drawn values, per value_columns()
   std::string controller;
   Status status = Status::kOk;
-  std::string reason;  ///< why diverged or failed
+  std::string reason;  ///< why diverged, failed or interrupted
   Metrics metrics;     ///< valid when kOk
 };
+/// "ok", "diverged", "failed", "interrupted".
 const char* status_name(StudyRun::Status status);
+/// The status called `name`, if any.
+std::optional<StudyRun::Status> parse_status(const std::string& name);
+
+/// Asked while a run is simulated (every kStopPollSteps steps) whether to stop it: true stops
+/// it, and the run and the sample's remaining ones are kInterrupted. Cheap and thread-safe,
+/// e.g. a relaxed load of a flag set by a signal handler.
+using StopRequest = bool (*)();
 
 /// Resolves sample `sample`'s scenario (throws ScenarioError if the drawn values are invalid).
 Scenario sample_scenario(const Study& study, const Sample& sample);
 
 /// Runs sample `index` for every controller of the study, without logging. Never throws for an
-/// invalid draw or a diverging run: those become kFailed and kDiverged.
-std::vector<StudyRun> run_sample(const Study& study, std::int64_t index);
+/// invalid draw or a diverging run: those become kFailed and kDiverged. `stop` (may be null) is
+/// polled during each run; once it returns true, the run and the ones after it are kInterrupted.
+std::vector<StudyRun> run_sample(const Study& study, std::int64_t index,
+                                 StopRequest stop = nullptr);
 
 // ---------------------------------------------------------------------------------------------
 // runs.csv and the summary.
 
-/// The header line of runs.csv (with newline): sample, the value columns, controller, status,
-/// reason, then every metric flattened (tracking_rms_x ... final_gamma2_psi).
+/// The columns of runs.csv: sample, the value columns, controller, status, reason, then
+/// metric_columns() (tracking_rms_x ... final_gamma2_psi).
+std::vector<std::string> runs_csv_columns(const Study& study);
+/// The header line of runs.csv (with newline).
 std::string runs_csv_header(const Study& study);
-/// One row (with newline). `reason` has commas, quotes and newlines replaced so a row never
-/// needs CSV quoting.
-std::string runs_csv_row(const Study& study, const Sample& sample, const StudyRun& run);
+/// One row (with newline); the metric fields are empty unless the run is ok. The reason and the
+/// values have commas, quotes and newlines replaced so a row never needs CSV quoting.
+std::string runs_csv_row(const StudyRun& run);
+/// The whole file: the header and a row per run.
+std::string runs_csv(const Study& study, const std::vector<StudyRun>& runs);
+/// Reads a runs.csv of `study` (as written by runs_csv, e.g. by a shard on another machine)
+/// back into typed runs. Columns are found by name: every column of runs_csv_columns(study)
+/// must be there once, and no other. Checks every field (sample index in range, a controller of
+/// the study, a known status, metrics numbers when ok and empty otherwise). Throws StudyError
+/// naming `source`, the line and the column.
+std::vector<StudyRun> read_runs_csv(const Study& study, const std::string& text,
+                                    const std::string& source);
+/// Sorts runs by sample, then by the study's controller order (stable, deterministic).
+void sort_runs(const Study& study, std::vector<StudyRun>& runs);
 
-/// A parsed runs.csv row, as the summary needs it.
-struct RunRow {
-  std::int64_t sample = 0;
-  std::string controller;
-  std::string status;
-  std::vector<double> metrics;  ///< per metric column; empty unless status is ok
-  std::string line;             ///< the row as written, with newline
-};
-/// Parses the body rows of a runs.csv whose header must equal runs_csv_header(study). Throws
-/// StudyError naming `source` and the line.
-std::vector<RunRow> parse_runs_csv(const Study& study, const std::string& text,
-                                   const std::string& source);
-/// Sorts rows by sample, then by the study's controller order (stable, deterministic).
-void sort_rows(const Study& study, std::vector<RunRow>& rows);
-
-/// summary.json and summary.md of `rows` (sorted). `partial` marks an interrupted study.
-std::string summary_json(const Study& study, const std::vector<RunRow>& rows, bool partial);
-std::string summary_md(const Study& study, const std::vector<RunRow>& rows, bool partial);
+/// summary.json and summary.md of `runs` (sorted). `partial` marks an interrupted study; its
+/// kInterrupted runs are not counted as done.
+std::string summary_json(const Study& study, const std::vector<StudyRun>& runs, bool partial);
+std::string summary_md(const Study& study, const std::vector<StudyRun>& runs, bool partial);
 
 /// The runs to keep time series of: the study's keep_worst ok runs with the largest max-DOF
 /// tracking RMS (ties: lower sample first, then controller order).
-std::vector<const RunRow*> worst_runs(const Study& study, const std::vector<RunRow>& rows);
+std::vector<const StudyRun*> worst_runs(const Study& study, const std::vector<StudyRun>& runs);
 
 /// Re-runs (sample, controller) with a CSV log to `csv_path` (a diverged run leaves
 /// .partial.csv). Throws ScenarioError, OutputError.
@@ -174,8 +189,8 @@ void rerun_with_log(const Study& study, std::int64_t sample, const std::string& 
 /// Writes the study's outputs in `directory`, each atomically: runs.csv, summary.json and
 /// summary.md; or, when `partial`, runs.partial.csv, summary.partial.json and summary.partial.md.
 /// Either way the other set is removed, so the directory never mixes a complete and a partial
-/// study. `rows` sorted. Throws OutputError.
-void write_study_outputs(const Study& study, const std::vector<RunRow>& rows,
+/// study. `runs` sorted. Throws OutputError.
+void write_study_outputs(const Study& study, const std::vector<StudyRun>& runs,
                          const std::string& directory, bool partial);
 
 /// Percentile p in [0, 100] of sorted values, linear interpolation between order statistics
