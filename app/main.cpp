@@ -80,8 +80,10 @@ int main(int argc, char** argv) {
       "Robustness study (Monte Carlo, sweeps): run every sample for every controller; write "
       "DIR/runs.csv, DIR/summary.json, DIR/summary.md, DIR/figures (docs/studies.md)");
   study_cmd->add_option("FILE", study.file, "Study YAML file");
-  study_cmd->add_option("--samples", study.samples, "Override the study file's sample count");
-  study_cmd->add_option("--threads", study.threads, "Worker threads (default: every core)");
+  study_cmd->add_option("--samples", study.samples,
+                        "Override the study file's sample count, N >= 1");
+  study_cmd->add_option("--threads", study.threads,
+                        "Worker threads (default: every core; at most one per core and sample)");
   study_cmd->add_option("--out", study.out_dir, "Output directory")->capture_default_str();
   study_cmd->add_option("--shard", study.shard,
                         "Run only samples i with i mod N = I-1 and write a shard for "

@@ -12,6 +12,7 @@ add_executable(rovsmc_unit_tests
   test_control_law.cpp
   test_observer.cpp
   test_metrics.cpp
+  test_json_text.cpp
   test_output.cpp
   test_scenario.cpp
   test_sensor.cpp
