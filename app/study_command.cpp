@@ -151,13 +151,15 @@ Counts count(const std::vector<StudyRun>& runs) {
   return c;
 }
 
-// The worst runs' time series, DIR/worst/sampleI_CONTROLLER.csv.
-void write_worst(const Study& study, const std::vector<StudyRun>& runs, const fs::path& worst) {
+// The worst runs' time series, DIR/worst/sampleI_CONTROLLER.csv. False if interrupted (the
+// run then left a .partial.csv).
+bool write_worst(const Study& study, const std::vector<StudyRun>& runs, const fs::path& worst) {
   for (const StudyRun* r : worst_runs(study, runs)) {
-    rerun_with_log(
-        study, r->sample, r->controller,
-        (worst / ("sample" + std::to_string(r->sample) + "_" + r->controller + ".csv")).string());
+    const std::string csv =
+        (worst / ("sample" + std::to_string(r->sample) + "_" + r->controller + ".csv")).string();
+    if (!rerun_with_log(study, r->sample, r->controller, csv, &interrupted)) return false;
   }
+  return true;
 }
 
 // The outputs of a complete (or interrupted) study from its sorted runs.
@@ -168,7 +170,11 @@ int finish(const Study& study, const std::vector<StudyRun>& runs, const std::str
     if (!partial && study.keep_worst > 0) {
       const fs::path worst = fs::path(dir) / "worst";
       if (!make_directory(worst)) return kExitOutputError;
-      write_worst(study, runs, worst);
+      if (!write_worst(study, runs, worst)) {
+        error("interrupted while writing the worst runs' time series in " + worst.string() +
+              " (runs.csv and the summaries are complete)");
+        return interrupted_exit_status();
+      }
     }
   } catch (const OutputError& e) {
     error(e.what());

@@ -34,15 +34,18 @@ std::optional<StudyRun::Status> parse_status(const std::string& name) {
 
 namespace {
 
-// Logs nothing; asks `stop` whether to stop (simulate() polls it every kStopPollSteps steps,
-// the mechanism that stops `rovsmc run` on SIGINT).
-class StopOnlySink final : public LogSink {
+// Passes rows on to `log` (if any) and asks `stop` (if any) whether to stop: simulate() polls
+// it every kStopPollSteps steps, the mechanism that stops `rovsmc run` on SIGINT.
+class StoppableSink final : public LogSink {
  public:
-  explicit StopOnlySink(StopRequest stop) : stop_(stop) {}
-  void write(const LogRow&) override {}
-  bool stop_requested() const override { return stop_(); }
+  StoppableSink(LogSink* log, StopRequest stop) : log_(log), stop_(stop) {}
+  void write(const LogRow& row) override {
+    if (log_ != nullptr) log_->write(row);
+  }
+  bool stop_requested() const override { return stop_ != nullptr && stop_(); }
 
  private:
+  LogSink* log_;
   StopRequest stop_;
 };
 
@@ -97,8 +100,9 @@ std::vector<StudyRun> run_sample(const Study& study, std::int64_t index, StopReq
     }
     return runs;
   }
-  std::optional<StopOnlySink> sink;
-  if (stop != nullptr) sink.emplace(stop);
+  // Without a stop request, no sink at all: simulate() then skips the poll and the rows.
+  std::optional<StoppableSink> sink;
+  if (stop != nullptr) sink.emplace(nullptr, stop);
   for (const std::string& c : study.controllers) {
     if (!runs.empty() && runs.back().status == StudyRun::Status::kInterrupted) {
       runs.push_back({index, sample.values, c, StudyRun::Status::kInterrupted, "not started", {}});
@@ -109,17 +113,19 @@ std::vector<StudyRun> run_sample(const Study& study, std::int64_t index, StopReq
   return runs;
 }
 
-void rerun_with_log(const Study& study, std::int64_t sample, const std::string& controller,
-                    const std::string& csv_path) {
+bool rerun_with_log(const Study& study, std::int64_t sample, const std::string& controller,
+                    const std::string& csv_path, StopRequest stop) {
   const Sample drawn = draw_sample(study, sample);
   const Scenario scenario = sample_scenario(study, drawn);
   CsvLog csv(csv_path);
-  const StudyRun run = run_controller(scenario, drawn, controller, &csv);
+  StoppableSink sink(&csv, stop);
+  const StudyRun run = run_controller(scenario, drawn, controller, &sink);
   if (run.status == StudyRun::Status::kOk) {
     csv.commit();
   } else {
     csv.commit_partial();
   }
+  return run.status != StudyRun::Status::kInterrupted;
 }
 
 }  // namespace rovsmc

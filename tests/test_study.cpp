@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <set>
 #include <string>
 #include <vector>
@@ -334,6 +335,19 @@ TEST(StudyRuns, AStopRequestInterruptsTheRunInFlightAndTheRestOfTheSample) {
   EXPECT_EQ(json["controllers"]["antsmc"]["runs"], 0);
   const auto never = rovsmc::run_sample(s, 0, [] { return false; });
   EXPECT_EQ(never[0].status, rovsmc::StudyRun::Status::kOk);
+}
+
+TEST(StudyRuns, AStopRequestStopsTheRerunOfAWorstRunToo) {
+  const Study s = parse(kShort + "controllers: [antsmc]\nsamples: 1\n");
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "rovsmc_rerun";
+  std::filesystem::create_directories(dir);
+  const std::string csv = (dir / "sample0_antsmc.csv").string();
+  EXPECT_FALSE(rovsmc::rerun_with_log(s, 0, "antsmc", csv, [] { return true; }));
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  EXPECT_TRUE(std::filesystem::exists(dir / "sample0_antsmc.partial.csv"));
+  EXPECT_TRUE(rovsmc::rerun_with_log(s, 0, "antsmc", csv));
+  EXPECT_TRUE(std::filesystem::exists(csv));
+  EXPECT_FALSE(std::filesystem::exists(dir / "sample0_antsmc.partial.csv"));
 }
 
 // A small study with every status and a value column, for the runs.csv tests.

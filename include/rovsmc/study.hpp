@@ -182,9 +182,10 @@ std::string summary_md(const Study& study, const std::vector<StudyRun>& runs, bo
 std::vector<const StudyRun*> worst_runs(const Study& study, const std::vector<StudyRun>& runs);
 
 /// Re-runs (sample, controller) with a CSV log to `csv_path` (a diverged run leaves
-/// .partial.csv). Throws ScenarioError, OutputError.
-void rerun_with_log(const Study& study, std::int64_t sample, const std::string& controller,
-                    const std::string& csv_path);
+/// .partial.csv). `stop` as for run_sample; returns false if it stopped the run (then
+/// .partial.csv too). Throws ScenarioError, OutputError.
+bool rerun_with_log(const Study& study, std::int64_t sample, const std::string& controller,
+                    const std::string& csv_path, StopRequest stop = nullptr);
 
 /// Writes the study's outputs in `directory`, each atomically: runs.csv, summary.json and
 /// summary.md; or, when `partial`, runs.partial.csv, summary.partial.json and summary.partial.md.
