@@ -129,7 +129,8 @@ int finish(const Study& study, const std::vector<StudyRun>& runs, const std::str
   if (partial) {
     const long long done = static_cast<long long>(runs.size()) - c.interrupted;
     error("interrupted: " + std::to_string(done) + " of " + std::to_string(total) + " runs done, " +
-          std::to_string(c.interrupted) + " stopped in flight (status interrupted); wrote " +
+          std::to_string(c.interrupted) +
+          " of the samples in flight stopped (status interrupted); wrote " +
           (fs::path(dir) / "runs.partial.csv").string() + " and " +
           (fs::path(dir) / "summary.partial.md").string() + " (marked partial)");
     return interrupted_exit_status();

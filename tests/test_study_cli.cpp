@@ -205,7 +205,9 @@ TEST(StudyCli, SigtermStopsTheRunsInFlightAtOnce) {
   EXPECT_EQ(r.status, 143) << r.output;
   EXPECT_LT(seconds, 2.5) << r.output;
   EXPECT_NE(r.output.find("--threads 100000 clamped to"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("stopped in flight (status interrupted)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("of the samples in flight stopped (status interrupted)"),
+            std::string::npos)
+      << r.output;
   const std::string csv = read(dir / "out" / "runs.partial.csv");
   EXPECT_NE(csv.find(",interrupted,stopped at t = "), std::string::npos);
   EXPECT_NE(read(dir / "out" / "summary.partial.json").find("\"partial\": true"),
