@@ -1,6 +1,7 @@
 // SIGINT and SIGTERM for the long-running subcommands (run, paper, study): the first signal
 // only sets a flag, which the work loops poll to stop cleanly and write what they have as
-// explicitly partial files; a second one of the same kind kills the process at once.
+// explicitly partial files; a second one (SIGINT or SIGTERM, 0.5 s or more after the first:
+// sooner it is the same request sent twice, as by GNU timeout) kills the process at once.
 #pragma once
 
 namespace rovsmc::cli {

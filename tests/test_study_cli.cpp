@@ -253,6 +253,35 @@ TEST(StudyCli, SigintLeavesAnExplicitPartialStudy) {
   EXPECT_NE(read(out / "summary.partial.md").find("PARTIAL"), std::string::npos);
 }
 
+// GNU timeout signals the command and then its process group: two SIGTERMs a fraction of a
+// millisecond apart are one request (stop, write the partial study), not a second signal that
+// kills. (Three tries: before the fix, about one in three such pairs killed the study.)
+TEST(StudyCli, ASignalSentTwiceAtOnceIsOneRequest) {
+  const fs::path dir = fresh_dir("twice");
+  const fs::path study = study_file(dir);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const fs::path out = dir / ("out" + std::to_string(attempt));
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const std::string o = out.string(), s = study.string();
+      execl(ROVSMC_CLI, ROVSMC_CLI, "study", s.c_str(), "-q", "--no-plots", "--samples", "4000",
+            "--out", o.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    kill(pid, SIGTERM);
+    std::this_thread::sleep_for(std::chrono::microseconds(300));  // delivered apart, not merged
+    kill(pid, SIGTERM);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 143);
+    EXPECT_TRUE(fs::exists(out / "runs.partial.csv"));
+    EXPECT_TRUE(fs::exists(out / "summary.partial.json"));
+  }
+}
+
 #ifdef ROVSMC_MPIEXEC
 TEST(StudyCli, MpiRanksGiveTheSameBytes) {
   const fs::path dir = fresh_dir("mpi");
