@@ -6,12 +6,23 @@
 writes DIR/figures/study_boxplots.png: per controller, box plots (5th-95th percentile whiskers)
 of the main metrics over the ok runs; and, for a sweep, DIR/figures/study_sweep.png: the median
 max-DOF tracking RMS over the grid (a heat map per controller for two keys, a curve per
-controller for one). Needs numpy and matplotlib (Debian: python3-matplotlib); exits 3 without.
+controller for one). runs.csv is read by its header's column names (rovsmc_data.load_study,
+the loader rovsmc_plot.py uses too); each figure is written atomically. Needs numpy and
+matplotlib (Debian: python3-matplotlib). Exit status: 0 ok, 1 cannot write, 2 bad input (usage,
+a missing or malformed file, numpy or matplotlib missing).
 """
-import csv
-import json
 import os
 import sys
+
+sys.dont_write_bytecode = True   # no __pycache__ in the source tree or the install directory
+
+try:
+    from rovsmc_data import (EXIT_INPUT, EXIT_OK, EXIT_OUTPUT, InputError, OutputError,
+                             atomic_write, load_study, make_dir, study_number)
+except ImportError as e:   # the script was copied without its module
+    print(f"rovsmc_study_plot.py: error: {e}: rovsmc_data.py must be next to "
+          "rovsmc_study_plot.py (cmake --install puts it in share/rovsmc)", file=sys.stderr)
+    sys.exit(2)   # as for a missing numpy: the installation, not the data
 
 try:
     import numpy as np
@@ -20,37 +31,57 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 except ImportError as e:  # pragma: no cover
-    sys.stderr.write(f"rovsmc_study_plot.py: {e}; install python3-matplotlib\n")
-    sys.exit(3)
+    sys.stderr.write(f"rovsmc_study_plot.py: error: {e}; install python3-matplotlib "
+                     "(scripts/install-deps)\n")
+    sys.exit(EXIT_INPUT)
 
-DOF = ("x", "y", "z", "psi")
-VEL = ("u", "v", "w", "r")
-
-# name, label, columns whose maximum is the metric, log scale
+# name in the figure, label, the metric (its runs.csv columns: every component), log scale
 METRICS = [
-    ("tracking_rms", "tracking RMS, max over DOF [m, rad]", [f"tracking_rms_{d}" for d in DOF], True),
-    ("tracking_max", "tracking max, max over DOF [m, rad]", [f"tracking_max_{d}" for d in DOF], True),
-    ("chattering", "chattering: TV(tau)/s, max over DOF [N/s]",
-     [f"tau_total_variation_{d}" for d in DOF], True),
+    ("tracking_rms", "tracking RMS, max over DOF [m, rad]", "tracking_rms", True),
+    ("tracking_max", "tracking max, max over DOF [m, rad]", "tracking_max", True),
+    ("chattering", "chattering: TV(tau)/s, max over DOF [N/s]", "tau_total_variation", True),
     ("velocity_estimate_rms", "velocity estimate RMS, max over DOF [m/s, rad/s]",
-     [f"velocity_estimate_rms_{d}" for d in VEL], True),
-    ("control_energy", "control energy [N^2 s]", ["control_energy"], False),
-    ("saturation_fraction", "saturation fraction", ["saturation_fraction"], False),
+     "velocity_estimate_rms", True),
+    ("control_energy", "control energy [N^2 s]", "control_energy", False),
+    ("saturation_fraction", "saturation fraction", "saturation_fraction", False),
 ]
 
 
-def read_rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+RUNS_CSV = "runs.csv"   # set by main to the path read, for messages
+HEADER = []             # set by main to runs.csv's column names
+
+
+def metric_columns(summary, header, name):
+    """The runs.csv columns of metric `name`, by name: from summary.json's metric_schema when
+    it is there (a scalar is the column NAME, any other NAME_COMPONENT per component), else
+    the header's columns NAME or NAME_*."""
+    for entry in summary.get("metric_schema") or []:
+        if isinstance(entry, dict) and entry.get("name") == name:
+            components = entry.get("components") or []
+            columns = [f"{name}_{c}" for c in components] if components else [name]
+            break
+    else:
+        columns = [name] if name in header else [h for h in header if h.startswith(name + "_")]
+    missing = [c for c in columns if c not in header] or ([] if columns else [name])
+    if missing:
+        raise InputError(f"{RUNS_CSV}:1: malformed header: no column '{missing[0]}' "
+                         f"(metric {name})")
+    return columns
 
 
 def metric(row, columns):
-    return max(float(row[c]) for c in columns)
+    return max(study_number(RUNS_CSV, row, c) for c in columns)
+
+
+def save(fig, out):
+    atomic_write(out, lambda p: fig.savefig(p, format="png", dpi=110))
+    plt.close(fig)
 
 
 def boxplots(rows, summary, out, controllers):
     fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
-    for ax, (name, label, columns, log) in zip(axes.flat, METRICS):
+    for ax, (name, label, metric_name, log) in zip(axes.flat, METRICS):
+        columns = metric_columns(summary, HEADER, metric_name)
         data = []
         for c in controllers:
             values = [metric(r, columns) for r in rows if r["controller"] == c and r["status"] == "ok"]
@@ -73,13 +104,12 @@ def boxplots(rows, summary, out, controllers):
     fig.suptitle(f"{summary['study']}: {summary['samples']} samples; success rate vs spec: {rates}",
                  fontsize=10)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def sweep_figure(rows, summary, out, controllers):
     keys = summary["sweep"]
-    columns = METRICS[0][2]
+    columns = metric_columns(summary, HEADER, METRICS[0][2])
 
     def grid_values(key):
         seen = []
@@ -135,31 +165,36 @@ def sweep_figure(rows, summary, out, controllers):
         fig.suptitle(f"{summary['study']}: median over the ok runs of each grid point", fontsize=10)
     else:
         fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def main(argv):
+    global RUNS_CSV, HEADER
     args = [a for a in argv[1:] if not a.startswith("--")]
     quiet = "--quiet" in argv
     if len(args) != 1:
         sys.stderr.write(__doc__)
-        return 2
+        return EXIT_INPUT
     directory = args[0]
-    rows = read_rows(os.path.join(directory, "runs.csv"))
-    with open(os.path.join(directory, "summary.json")) as f:
-        summary = json.load(f)
-    controllers = list(summary["controllers"].keys())
-    figures = os.path.join(directory, "figures")
-    os.makedirs(figures, exist_ok=True)
-    written = [os.path.join(figures, "study_boxplots.png")]
-    boxplots(rows, summary, written[0], controllers)
-    if summary.get("sweep"):
-        written.append(os.path.join(figures, "study_sweep.png"))
-        sweep_figure(rows, summary, written[-1], controllers)
+    try:
+        RUNS_CSV, HEADER, rows, summary = load_study(directory)
+        controllers = list(summary["controllers"].keys())
+        figures = os.path.join(directory, "figures")
+        make_dir(figures)
+        written = [os.path.join(figures, "study_boxplots.png")]
+        boxplots(rows, summary, written[0], controllers)
+        if summary.get("sweep"):
+            written.append(os.path.join(figures, "study_sweep.png"))
+            sweep_figure(rows, summary, written[-1], controllers)
+    except InputError as e:
+        sys.stderr.write(f"rovsmc_study_plot.py: error: {e}\n")
+        return EXIT_INPUT
+    except OutputError as e:
+        sys.stderr.write(f"rovsmc_study_plot.py: error: {e}\n")
+        return EXIT_OUTPUT
     if not quiet:
         print("wrote " + ", ".join(written))
-    return 0
+    return EXIT_OK
 
 
 if __name__ == "__main__":

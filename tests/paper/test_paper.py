@@ -4,7 +4,6 @@ Run by ctest as: python3 test_paper.py ROVSMC_EXECUTABLE. Uses a shortened scena
 settling after 10 s, log rows every 10 ms) so that the six runs and 17 figures take seconds.
 """
 import json
-import math
 import os
 import re
 import shutil
@@ -13,6 +12,10 @@ import sys
 import tempfile
 import unittest
 import xml.etree.ElementTree as ET
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+from rovsmc_report import verdicts  # noqa: E402  (claim letter -> verdict, from report.md)
 
 CLI = None
 SHORT = ["--set", "simulation.duration=20", "--set", "simulation.settling_time=10",
@@ -28,14 +31,6 @@ def rovsmc(*args):
 def fmt(v):
     """The report's number format (4 significant digits, null as an em dash)."""
     return "—" if v is None else f"{v:.4g}"
-
-
-def verdicts(report):
-    """Claim letter -> verdict, from the section headings '## (a) ...: holds'."""
-    out = {}
-    for m in re.finditer(r"^## \(([a-z])\) .*: (holds|does not hold)$", report, re.M):
-        out[m.group(1)] = m.group(2)
-    return out
 
 
 class Paper(unittest.TestCase):
