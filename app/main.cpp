@@ -104,8 +104,10 @@ int main(int argc, char** argv) {
       "Robustness study (Monte Carlo, sweeps): run every sample for every controller; write "
       "DIR/runs.csv, DIR/summary.json, DIR/summary.md, DIR/figures (docs/studies.md)");
   study_cmd->add_option("FILE", study.file, "Study YAML file");
-  study_cmd->add_option("--samples", study.samples, "Override the study file's sample count");
-  study_cmd->add_option("--threads", study.threads, "Worker threads (default: every core)");
+  study_cmd->add_option("--samples", study.samples,
+                        "Override the study file's sample count, N >= 1");
+  study_cmd->add_option("--threads", study.threads,
+                        "Worker threads (default: every core; at most one per core and sample)");
   study_cmd->add_option("--out", study.out_dir, "Output directory")->capture_default_str();
   study_cmd->add_option("--shard", study.shard,
                         "Run only samples i with i mod N = I-1 and write a shard for "
@@ -116,8 +118,10 @@ int main(int argc, char** argv) {
   StudyMergeOptions merge;
   CLI::App* merge_cmd = study_cmd->add_subcommand(
       "merge", "Merge the shards of `rovsmc study --shard I/N` into one study's outputs");
-  merge_cmd->add_option("DIR_OUT", merge.out_dir, "Output directory")->required();
-  merge_cmd->add_option("SHARD_DIR", merge.shard_dirs, "Shard output directories")->required();
+  merge_cmd->add_option("--out", merge.out_dir,
+                        "Output directory (without --out: the first positional, DIR_OUT)");
+  merge_cmd->add_option("SHARD_DIR", merge.shard_dirs,
+                        "[DIR_OUT] SHARD_DIR...: the shard output directories");
   merge_cmd->add_flag("--no-plots", merge.no_plots, "Do not draw DIR/figures");
   merge_cmd->add_flag("--quiet,-q", merge.quiet, "Print nothing on success");
 
