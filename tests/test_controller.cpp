@@ -224,7 +224,9 @@ TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
             "ControllerKernelParameters.period: -0.01 is out of range; allowed: period > 0 [s]");
   p = {};
   p.period = std::nan("");
-  EXPECT_NE(construction_error(p).find("period: nan is not a finite number; allowed: a finite number"), std::string::npos);
+  EXPECT_NE(
+      construction_error(p).find("period: nan is not a finite number; allowed: a finite number"),
+      std::string::npos);
   p = {};
   p.substeps = 0;
   EXPECT_EQ(construction_error(p),
