@@ -604,6 +604,13 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
         "is more than " + std::to_string(kMaxScenarioBytes) + " bytes; a scenario is a few KiB",
         "at most " + std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)"));
   }
+  // An empty file is almost always a mistake (a truncated copy, a wrong path), not a request
+  // for the paper's values: refuse it rather than run the defaults.
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw ScenarioError(path +
+                        ": the scenario file is empty; give it at least one key, or omit "
+                        "--scenario to run the paper's built-in scenario");
+  }
   return parse_scenario(text, path, overrides, limits);
 }
 
