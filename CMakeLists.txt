@@ -43,7 +43,6 @@ add_library(rovsmc
   src/c_api.cpp
   src/closed_loop.cpp
   src/control_law.cpp
-  src/controller.cpp
   src/csv_log.cpp
   src/json_text.cpp
   src/metrics.cpp
@@ -52,6 +51,7 @@ add_library(rovsmc
   src/output_file.cpp
   src/presets.cpp
   src/random.cpp
+  src/sampled_controller.cpp
   src/scenario_reader.cpp
   src/scenario_tree.cpp
   src/scenario_writer.cpp

@@ -1,12 +1,12 @@
-// One update of the sampled-data controller kernel (controller.hpp) at 100 Hz: N sub-steps of
-// the observer and gain laws (4 N evaluations with RK4, N with explicit Euler) plus one
+// One update of the sampled-data controller kernel (sampled_controller.hpp) at 100 Hz: N sub-steps
+// of the observer and gain laws (4 N evaluations with RK4, N with explicit Euler) plus one
 // evaluation of the law and the allocation. Measured numbers in docs/kernel.md.
 #include <benchmark/benchmark.h>
 
 #include <string>
 
-#include "rovsmc/controller.hpp"
 #include "rovsmc/presets.hpp"
+#include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/signals.hpp"
 
 namespace {
@@ -17,12 +17,12 @@ using namespace rovsmc;
 // 1 euler).
 void BM_KernelUpdate(benchmark::State& state) {
   static const char* const kNames[] = {"antsmc", "ntsmc", "smc"};
-  ControllerKernelParameters p;
+  SampledControllerParameters p;
   p.controller = *preset(kNames[state.range(0)]);
   p.substeps = static_cast<int>(state.range(1));
   p.integrator = state.range(2) == 1 ? Integrator::euler : Integrator::rk4;
   p.period = 0.01;
-  OutputFeedbackController kernel(p);
+  SampledController kernel(p);
   kernel.reset(Vec4::Zero(), Vec4::Constant(-0.2));
   const SineSignal reference(uniform_sine(0.1, 0.05));
   // Warm up into the sliding regime so that every branch sees realistic values.
@@ -36,7 +36,7 @@ void BM_KernelUpdate(benchmark::State& state) {
   double t = 3.0;
   for (auto _ : state) {
     t += 0.01;
-    const ControllerKernelResult& out = kernel.update(t, y, r);
+    const SampledControllerResult& out = kernel.update(t, y, r);
     benchmark::DoNotOptimize(out.command.data());
   }
   state.SetLabel(std::string(kNames[state.range(0)]) + ", " + std::to_string(state.range(1)) + " " +

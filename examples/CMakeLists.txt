@@ -1,5 +1,5 @@
 # Examples of the controller kernel as a vehicle would use it: from C (rovsmc_c.h) and from C++
-# (controller.hpp) in a fixed-rate loop against the plant model. Built with the project and run
+# (sampled_controller.hpp) in a fixed-rate loop against the plant model. Built with the project and run
 # as short tests.
 add_executable(rovsmc_c_controller c_controller.c)
 set_target_properties(rovsmc_c_controller PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON

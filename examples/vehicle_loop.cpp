@@ -11,8 +11,8 @@
 #include <cstdlib>
 #include <numbers>
 
-#include "rovsmc/controller.hpp"
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/thrusters.hpp"
 #include "rovsmc/vehicle.hpp"
 
@@ -34,10 +34,10 @@ int main(int argc, char** argv) {
   }
 
   // The controller: ANTSMC at 100 Hz on the paper's nominal model (the defaults).
-  rovsmc::ControllerKernelParameters config;
+  rovsmc::SampledControllerParameters config;
   config.period = 0.01;
   config.substeps = 50;
-  rovsmc::OutputFeedbackController controller(config);  // throws on a bad configuration
+  rovsmc::SampledController controller(config);  // throws on a bad configuration
   controller.reset(Vec4::Zero(), Vec4::Constant(-0.2));
 
   // The vehicle: Table I, its thrusters with the 0.2-s lag, a slow earth-fixed current.
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     // 2. Controller: one update, then send the commands (held until the next update).
     Vec4 eta_d, eta_d_dot, eta_d_ddot;
     guidance(t, eta_d, eta_d_dot, eta_d_ddot);
-    const rovsmc::ControllerKernelResult& r =
+    const rovsmc::SampledControllerResult& r =
         controller.update(t, measured, eta_d, eta_d_dot, eta_d_ddot);
     command = r.command;
     if (t >= 10.0) worst_late = std::max(worst_late, (measured - eta_d).cwiseAbs().maxCoeff());

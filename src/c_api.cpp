@@ -1,4 +1,4 @@
-// The C interface (rovsmc_c.h) over OutputFeedbackController. Every entry point catches
+// The C interface (rovsmc_c.h) over SampledController. Every entry point catches
 // everything: no exception crosses into C.
 #include "rovsmc/rovsmc_c.h"
 
@@ -11,11 +11,11 @@
 #include <string>
 
 #include "number_text.hpp"
-#include "rovsmc/controller.hpp"
+#include "rovsmc/sampled_controller.hpp"
 #include "scenario_fields.hpp"
 
 struct rovsmc_controller {
-  rovsmc::OutputFeedbackController kernel;
+  rovsmc::SampledController kernel;
 };
 
 namespace {
@@ -36,7 +36,7 @@ void copy(const rovsmc::Vec4& v, double* out) {
 }
 
 // The C++ parameters a C configuration stands for.
-rovsmc::ControllerKernelParameters kernel_parameters_from_c(const rovsmc_controller_config& c) {
+rovsmc::SampledControllerParameters kernel_parameters_from_c(const rovsmc_controller_config& c) {
   using namespace rovsmc;
   const std::string name = c.preset == nullptr ? "" : c.preset;
   const std::optional<ControllerParameters> p = preset(name);
@@ -59,7 +59,7 @@ rovsmc::ControllerKernelParameters kernel_parameters_from_c(const rovsmc_control
         (c.integrator == nullptr ? std::string("NULL") : "'" + std::string(c.integrator) + "'") +
         " is not an integrator; allowed: " + kIntegratorNames);
   }
-  ControllerKernelParameters k;
+  SampledControllerParameters k;
   k.nominal_vehicle = scaled(VehicleParameters{}, c.nominal_scale);
   k.thrusters.saturate = c.saturate != 0;
   k.controller = *p;
@@ -76,7 +76,7 @@ extern "C" {
 
 void rovsmc_controller_config_init(rovsmc_controller_config* config) {
   if (config == nullptr) return;
-  const rovsmc::ControllerKernelParameters defaults;
+  const rovsmc::SampledControllerParameters defaults;
   config->preset = "antsmc";
   config->period = defaults.period;
   config->substeps = defaults.substeps;
@@ -95,9 +95,8 @@ int rovsmc_controller_create(const rovsmc_controller_config* config, rovsmc_cont
   }
   *out = nullptr;
   try {
-    const rovsmc::ControllerKernelParameters p = kernel_parameters_from_c(*config);
-    rovsmc_controller* c =
-        new (std::nothrow) rovsmc_controller{rovsmc::OutputFeedbackController(p)};
+    const rovsmc::SampledControllerParameters p = kernel_parameters_from_c(*config);
+    rovsmc_controller* c = new (std::nothrow) rovsmc_controller{rovsmc::SampledController(p)};
     if (c == nullptr) {
       write_message(message, message_size, "out of memory");
       return ROVSMC_OUT_OF_MEMORY;
@@ -139,7 +138,7 @@ int rovsmc_controller_update(rovsmc_controller* controller, double t, const doub
       eta_d_dot == nullptr || eta_d_ddot == nullptr || result == nullptr) {
     return ROVSMC_NULL_POINTER;
   }
-  const rovsmc::ControllerKernelResult& r = controller->kernel.update(
+  const rovsmc::SampledControllerResult& r = controller->kernel.update(
       t, vec4(measured_eta), vec4(eta_d), vec4(eta_d_dot), vec4(eta_d_ddot));
   result->time = r.time;
   for (int i = 0; i < rovsmc::kThrusters; ++i) result->command[i] = r.command[i];

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "rovsmc/closed_loop.hpp"
-#include "rovsmc/controller.hpp"
+#include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/scenario.hpp"
 #include "scenario_tree.hpp"
 
@@ -342,8 +342,8 @@ void fields(A& a, S& s) {
   a.controllers("controllers", s.controllers);
 }
 
-/// The deployable kernel (controller.hpp), checked by validate() with the same rules.
-template <class A, either<ControllerKernelParameters> K>
+/// The deployable kernel (sampled_controller.hpp), checked by validate() with the same rules.
+template <class A, either<SampledControllerParameters> K>
 void fields(A& a, K& k) {
   a.section("nominal_vehicle", [&](auto& s) { fields(s, k.nominal_vehicle); });
   a.section("thrusters", [&](auto& s) { fields(s, k.thrusters); });

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "rovsmc/controller.hpp"
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/sensor.hpp"
 
 namespace rovsmc {
@@ -121,12 +121,12 @@ class ContinuousController {
   const Measurement& measurement_;
 };
 
-// The kernel of controller.hpp, updated every `every` steps on the position measured at that
-// instant; between samples its command is held (zero-order hold) and only the plant moves.
-class SampledController {
+// The kernel of sampled_controller.hpp, updated every `every` steps on the position measured at
+// that instant; between samples its command is held (zero-order hold) and only the plant moves.
+class ZeroOrderHoldKernel {
  public:
-  SampledController(const ClosedLoop& loop, const Measurement& measurement,
-                    const InitialConditions& initial, double step)
+  ZeroOrderHoldKernel(const ClosedLoop& loop, const Measurement& measurement,
+                      const InitialConditions& initial, double step)
       : loop_(loop),
         measurement_(measurement),
         every_(loop.parameters().sampling.period_steps(step)),
@@ -138,7 +138,7 @@ class SampledController {
     if (k % every_ != 0) return;
     TimeSignals signals;
     loop_.time_signals(t, signals);
-    const ControllerKernelResult& r =
+    const SampledControllerResult& r =
         kernel_.update(t, measurement_.position(x), signals.reference);
     x.controller() = kernel_.state().x;
     held_.tau = r.tau;
@@ -158,10 +158,10 @@ class SampledController {
   }
 
  private:
-  static ControllerKernelParameters kernel_parameters(const ClosedLoop& loop, double step,
-                                                      std::int64_t every) {
+  static SampledControllerParameters kernel_parameters(const ClosedLoop& loop, double step,
+                                                       std::int64_t every) {
     const ClosedLoopParameters& p = loop.parameters();
-    ControllerKernelParameters k;
+    SampledControllerParameters k;
     k.nominal_vehicle = loop.nominal_model().parameters();
     k.thrusters = p.thrusters;
     k.controller = p.controller;
@@ -174,7 +174,7 @@ class SampledController {
   const ClosedLoop& loop_;
   const Measurement& measurement_;
   std::int64_t every_;
-  OutputFeedbackController kernel_;
+  SampledController kernel_;
   ClosedLoopOutputs held_;
 };
 
@@ -258,7 +258,7 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
                           const SimulationSettings& settings, LogSink* sink) {
   Measurement measurement(loop, settings.step);
   if (loop.parameters().sampling.sampled()) {
-    SampledController controller(loop, measurement, initial, settings.step);
+    ZeroOrderHoldKernel controller(loop, measurement, initial, settings.step);
     return run(loop, measurement, controller, initial, settings, sink);
   }
   ContinuousController controller(loop, measurement);

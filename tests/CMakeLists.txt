@@ -20,7 +20,7 @@ add_executable(rovsmc_unit_tests
   test_realtime.cpp
   test_performance_equivalence.cpp
   test_study.cpp
-  test_controller.cpp
+  test_sampled_controller.cpp
   test_c_api.cpp
   test_simulation.cpp
   test_fuzz_inputs.cpp

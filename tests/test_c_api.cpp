@@ -6,8 +6,8 @@
 #include <cstring>
 #include <string>
 
-#include "rovsmc/controller.hpp"
 #include "rovsmc/rovsmc_c.h"
+#include "rovsmc/sampled_controller.hpp"
 
 namespace rovsmc {
 namespace {
@@ -42,14 +42,14 @@ TEST(CApi, SameNumbersAsTheCppKernelBitForBit) {
     ASSERT_EQ(rovsmc_controller_create(&config, &c, message, sizeof message), ROVSMC_OK) << message;
     ASSERT_NE(c, nullptr);
 
-    ControllerKernelParameters p;  // the same configuration, built in C++
+    SampledControllerParameters p;  // the same configuration, built in C++
     p.nominal_vehicle = scaled(VehicleParameters{}, 0.8);
     p.controller = *preset(name);
     p.controller.law.boundary_layer.setConstant(0.02);
     p.period = 0.02;
     p.substeps = 40;
     p.integrator = *integrator_named(each.integrator);
-    OutputFeedbackController kernel(p);
+    SampledController kernel(p);
 
     const double eta_hat0[4] = {0.01, -0.02, 0.03, 0.0};
     const double nu_hat0[4] = {-0.2, -0.2, -0.2, -0.2};
@@ -65,7 +65,7 @@ TEST(CApi, SameNumbersAsTheCppKernelBitForBit) {
       ASSERT_EQ(rovsmc_controller_update(c, t, y.data(), r.value.data(), r.rate.data(),
                                          r.acceleration.data(), &rc),
                 ROVSMC_OK);
-      const ControllerKernelResult& rk = kernel.update(t, y, r);
+      const SampledControllerResult& rk = kernel.update(t, y, r);
       EXPECT_TRUE(same(rc.time, rk.time));
       for (int i = 0; i < kThrusters; ++i) EXPECT_TRUE(same(rc.command[i], rk.command[i])) << k;
       expect_same(rc.tau, rk.tau, "tau", k);
@@ -90,7 +90,7 @@ TEST(CApi, ErrorsAreCodesAndMessages) {
             ROVSMC_INVALID_ARGUMENT);
   EXPECT_EQ(c, nullptr);
   EXPECT_STREQ(message,
-               "ControllerKernelParameters.substeps: 0 is out of range; allowed: an integer, 1 <= "
+               "SampledControllerParameters.substeps: 0 is out of range; allowed: an integer, 1 <= "
                "substeps <= 100000");
 
   rovsmc_controller_config_init(&config);
@@ -122,7 +122,7 @@ TEST(CApi, ErrorsAreCodesAndMessages) {
   char tiny[8];
   std::memset(tiny, 'x', sizeof tiny);
   EXPECT_EQ(rovsmc_controller_create(&config, &c, tiny, sizeof tiny), ROVSMC_INVALID_ARGUMENT);
-  EXPECT_STREQ(tiny, "Control");
+  EXPECT_STREQ(tiny, "Sampled");
   EXPECT_EQ(rovsmc_controller_create(&config, &c, nullptr, 0), ROVSMC_INVALID_ARGUMENT);
 
   EXPECT_EQ(rovsmc_controller_create(nullptr, &c, message, sizeof message), ROVSMC_NULL_POINTER);

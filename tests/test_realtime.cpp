@@ -13,10 +13,10 @@
 #include <string>
 
 #include "rovsmc/closed_loop.hpp"
-#include "rovsmc/controller.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/rk4.hpp"
 #include "rovsmc/rovsmc_c.h"
+#include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/sensor.hpp"
 #include "rovsmc/simulation.hpp"
 
@@ -153,10 +153,10 @@ TEST(RealTime, CsvLoggedSimulationDoesNotAllocateOnTheLoopThread) {
 TEST(RealTime, KernelUpdateDoesNotAllocate) {
   for (const auto& controller : {antsmc_preset(), ntsmc_preset(), smc_preset()}) {
     for (Integrator integrator : {Integrator::rk4, Integrator::euler}) {
-      ControllerKernelParameters p;
+      SampledControllerParameters p;
       p.controller = controller;
       p.integrator = integrator;
-      OutputFeedbackController kernel(p);
+      SampledController kernel(p);
       const SineSignal reference(uniform_sine(0.1, 0.05));
       const SignalSample r0 = reference.sample(0.0);
       AllocationCounter counter;
@@ -164,7 +164,7 @@ TEST(RealTime, KernelUpdateDoesNotAllocate) {
       for (int k = 0; k < 500; ++k) {
         const double t = 0.01 * k;
         const SignalSample r = reference.sample(t);
-        const ControllerKernelResult& out = kernel.update(t, Vec4::Constant(-0.2 + 0.001 * k), r);
+        const SampledControllerResult& out = kernel.update(t, Vec4::Constant(-0.2 + 0.001 * k), r);
         kernel.update(t, out.eta_hat, r0.value, r0.rate, r0.acceleration);
       }
       EXPECT_EQ(counter.count(), 0) << name(integrator);

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "rovsmc/controller.hpp"
 #include "rovsmc/rovsmc_c.h"
+#include "rovsmc/sampled_controller.hpp"
 
 // The repository root, so that the test finds scenarios/paper.yaml from any build directory.
 #ifndef ROVSMC_SOURCE_DIR
@@ -300,7 +300,7 @@ TEST(PaperScenario, FuzzDictionaryHasEveryKey) {
 // One rule set: a value the scenario refuses, the kernel and the C API refuse with the same
 // allowed range (the scenario once required weight > 0 where the kernel took weight >= 0).
 TEST(PaperScenario, EveryEntryPointUsesTheSameRules) {
-  const auto kernel_error = [](const ControllerKernelParameters& p) -> std::string {
+  const auto kernel_error = [](const SampledControllerParameters& p) -> std::string {
     try {
       validate(p);
     } catch (const std::invalid_argument& e) {
@@ -308,10 +308,10 @@ TEST(PaperScenario, EveryEntryPointUsesTheSameRules) {
     }
     return "";
   };
-  ControllerKernelParameters p;
+  SampledControllerParameters p;
   p.nominal_vehicle.weight = 0.0;  // W = m g > 0 for a vehicle with mass
   EXPECT_EQ(kernel_error(p),
-            "ControllerKernelParameters.nominal_vehicle.weight: 0 is out of range; allowed: "
+            "SampledControllerParameters.nominal_vehicle.weight: 0 is out of range; allowed: "
             "weight > 0");
   EXPECT_EQ(error_of([] { parse_scenario("nominal_vehicle: {weight: 0}\n", "x.yaml"); }),
             "x.yaml:1:27: nominal_vehicle.weight: 0 is out of range; allowed: weight > 0");
@@ -326,12 +326,12 @@ TEST(PaperScenario, EveryEntryPointUsesTheSameRules) {
   p = {};
   p.controller.law.gain = GainLaw::fixed(Vec4(1.0, -1.0, 1.0, 1.0));  // K >= 0, as in a file
   EXPECT_EQ(kernel_error(p),
-            "ControllerKernelParameters.controller.law.gain.initial[1]: -1 is out of range; "
+            "SampledControllerParameters.controller.law.gain.initial[1]: -1 is out of range; "
             "allowed: initial >= 0");
   p = {};
   p.controller.observer.gamma2.rate[3] = 0.0;
   EXPECT_EQ(kernel_error(p),
-            "ControllerKernelParameters.controller.observer.gamma2.rate[3]: 0 is out of range; "
+            "SampledControllerParameters.controller.observer.gamma2.rate[3]: 0 is out of range; "
             "allowed: rate > 0");
 
   rovsmc_controller_config config;

@@ -2,7 +2,7 @@
 // forces f, observer (eta_hat, nu_hat, z, gamma2) and the switching gain K. The controller and
 // the allocation (one OutputFeedbackLaw, output_feedback.hpp) are evaluated inside every call
 // (a continuous-time controller). For a sampled-data controller the plant alone is integrated
-// here (plant_derivative) and the controller is the kernel of controller.hpp.
+// here (plant_derivative) and the controller is the kernel of sampled_controller.hpp.
 //
 //   plant:      eta_dot = J nu,  M nu_dot = B f + J^T d(t) - C(nu) nu - D(nu) nu - g
 //   thrusters:  f_dot = (f_cmd - f) / T_thr,   f_cmd = clamp(B+ tau)
@@ -77,8 +77,8 @@ const char* state_name(int i);
 
 /// How the controller runs in a simulation: continuous, as in the paper, or sampled-data.
 struct ControllerSampling {
-  /// 0: continuous (evaluated in every RK4 stage); > 0: the kernel of controller.hpp runs at
-  /// this rate, its command held between samples [Hz]. 1 / rate_hz must be an integer multiple
+  /// 0: continuous (evaluated in every RK4 stage); > 0: the kernel of sampled_controller.hpp runs
+  /// at this rate, its command held between samples [Hz]. 1 / rate_hz must be an integer multiple
   /// of the simulation step.
   double rate_hz = 0.0;
   /// Sub-steps of the kernel per control period; 0: period / simulation step (the observer

@@ -1,5 +1,5 @@
 // The sampled-data kernel's choice of fixed-step integrator for its state over a control
-// period (controller.hpp):
+// period (sampled_controller.hpp):
 //   rk4:   classical RK4 (rk4.hpp), four right-hand-side evaluations per sub-step;
 //   euler: explicit Euler, x(t + h) = x + h f(t, x), one evaluation per sub-step.
 // The controller's right-hand side switches (sgn in eqs. 36/62), so RK4 keeps no fourth order

@@ -1,8 +1,8 @@
 // The output-feedback controller as one component: the observer (eqs. 36/62), the control law
 // (eqs. 37-41, 63-65), its switching-gain law (eq. 40) and the allocation (eq. 7), with their
 // 20 states (eta_hat, nu_hat, z, gamma2, K). Both the continuous closed loop (closed_loop.hpp,
-// evaluated in every RK4 stage) and the sampled-data kernel (controller.hpp, integrated over a
-// control period with the measurement and the command held) call these same functions: there
+// evaluated in every RK4 stage) and the sampled-data kernel (sampled_controller.hpp, integrated
+// over a control period with the measurement and the command held) call these same functions: there
 // is one copy of the controller's math.
 //
 //   output:     s, tau = law(eta_hat, nu_hat, psi_m, eta_d, K),  f_cmd = clamp(B+ tau)

@@ -1,4 +1,4 @@
-/* C interface to the sampled-data controller kernel (rovsmc/controller.hpp).
+/* C interface to the sampled-data controller kernel (rovsmc/sampled_controller.hpp).
  *
  * An opaque handle, plain double arrays (4-vectors in DOF order x, y, z, psi or u, v, w, r;
  * 5-vectors in thruster order u1..u5), integer status codes and a caller-owned message buffer.
@@ -48,7 +48,7 @@ typedef struct rovsmc_controller_config {
   const char* integrator;
 } rovsmc_controller_config;
 
-/** One update's result (see ControllerKernelResult). */
+/** One update's result (see SampledControllerResult). */
 typedef struct rovsmc_controller_result {
   double time;                /**< t given to the update [s] */
   double command[5];          /**< thruster commands to apply and hold [N] */

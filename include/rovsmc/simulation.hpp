@@ -69,7 +69,7 @@ struct SimulationResult {
 /// result (never thrown); the sink has then received every row up to that point.
 ///
 /// With loop.parameters().sampling.sampled(), the controller is the sampled-data kernel
-/// (controller.hpp), updated every round(1 / (rate_hz step)) steps on the position measured
+/// (sampled_controller.hpp), updated every round(1 / (rate_hz step)) steps on the position measured
 /// then, its command held in between; otherwise it is continuous (the paper). Throws
 /// std::invalid_argument, before the run, if the sampling makes an invalid kernel
 /// configuration (a Scenario never does: it is checked when parsed).

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "rovsmc/closed_loop.hpp"
-#include "rovsmc/controller.hpp"
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/simulation.hpp"
 
 namespace rovsmc {
@@ -100,12 +100,12 @@ TEST(OutputFeedbackLaw, MeasuredPositionIsAnInput) {
 // --- Kernel timing -----------------------------------------------------------------------------
 
 TEST(Kernel, FirstUpdateIsTheOutputOfTheResetEstimate) {
-  OutputFeedbackController kernel;
+  SampledController kernel;
   const Vec4 eta_hat0 = Vec4::Constant(0.05), nu_hat0 = Vec4::Constant(-0.2);
   kernel.reset(eta_hat0, nu_hat0);
   const Vec4 y(-0.2, -0.1, 0.05, 0.3);
   const SignalSample r = reference_at(0.0);
-  const ControllerKernelResult out = kernel.update(0.0, y, r);
+  const SampledControllerResult out = kernel.update(0.0, y, r);
 
   const OutputFeedbackLaw& law = kernel.law();
   ControllerOutput expected;
@@ -117,16 +117,16 @@ TEST(Kernel, FirstUpdateIsTheOutputOfTheResetEstimate) {
 }
 
 TEST(Kernel, LaterUpdatesIntegrateTheLatestMeasurementWithTheHeldCommand) {
-  ControllerKernelParameters p;
+  SampledControllerParameters p;
   p.period = 0.01;
   p.substeps = 4;
-  OutputFeedbackController kernel(p);
+  SampledController kernel(p);
   kernel.reset(Vec4::Zero(), Vec4::Constant(-0.2));
-  const ControllerKernelResult first = kernel.update(0.0, Vec4::Constant(-0.2), reference_at(0.0));
+  const SampledControllerResult first = kernel.update(0.0, Vec4::Constant(-0.2), reference_at(0.0));
   const ControllerState before = kernel.state();
   const Vec4 y1(-0.19, -0.18, -0.2, -0.21);
   const SignalSample r1 = reference_at(0.01);
-  const ControllerKernelResult second = kernel.update(0.01, y1, r1);
+  const SampledControllerResult second = kernel.update(0.01, y1, r1);
 
   // By hand: 4 RK4 steps of h = T/4 on the law's derivative with y1, f_0 and s_0 held.
   const OutputFeedbackLaw& law = kernel.law();
@@ -148,28 +148,28 @@ TEST(Kernel, LaterUpdatesIntegrateTheLatestMeasurementWithTheHeldCommand) {
 
   // reset() starts over: the next update is a first one again.
   kernel.reset(Vec4::Zero(), Vec4::Constant(-0.2));
-  const ControllerKernelResult again = kernel.update(0.0, Vec4::Constant(-0.2), reference_at(0.0));
+  const SampledControllerResult again = kernel.update(0.0, Vec4::Constant(-0.2), reference_at(0.0));
   EXPECT_TRUE(same_bits(again.tau, first.tau));
 }
 
 TEST(Kernel, EulerSubstepsAreForwardEulerOnTheSameDerivative) {
-  ControllerKernelParameters p;
+  SampledControllerParameters p;
   p.period = 0.01;
   p.substeps = 8;
   p.integrator = Integrator::euler;
-  OutputFeedbackController kernel(p);
-  ControllerKernelParameters p_rk4 = p;
+  SampledController kernel(p);
+  SampledControllerParameters p_rk4 = p;
   p_rk4.integrator = Integrator::rk4;
-  OutputFeedbackController rk4(p_rk4);
-  for (OutputFeedbackController* k : {&kernel, &rk4}) {
+  SampledController rk4(p_rk4);
+  for (SampledController* k : {&kernel, &rk4}) {
     k->reset(Vec4::Zero(), Vec4::Constant(-0.2));
     k->update(0.0, Vec4::Constant(-0.2), reference_at(0.0));
   }
-  const ControllerKernelResult first = kernel.result();
+  const SampledControllerResult first = kernel.result();
   const ControllerState before = kernel.state();
   const Vec4 y1(-0.19, -0.18, -0.2, -0.21);
   const SignalSample r1 = reference_at(0.01);
-  const ControllerKernelResult second = kernel.update(0.01, y1, r1);
+  const SampledControllerResult second = kernel.update(0.01, y1, r1);
   rk4.update(0.01, y1, r1);
 
   // By hand: 8 steps x += h f(x) of h = T/8, with y1, f_0 and s_0 held.
@@ -194,22 +194,22 @@ TEST(Kernel, EulerSubstepsAreForwardEulerOnTheSameDerivative) {
 }
 
 TEST(Kernel, ReferenceGivenApartIsTheSame) {
-  OutputFeedbackController a, b;
+  SampledController a, b;
   for (int k = 0; k < 50; ++k) {
     const double t = 0.01 * k;
     const SignalSample r = reference_at(t);
     const Vec4 y = Vec4::Constant(-0.2 + 0.003 * k);
-    const ControllerKernelResult ra = a.update(t, y, r);
-    const ControllerKernelResult rb = b.update(t, y, r.value, r.rate, r.acceleration);
+    const SampledControllerResult ra = a.update(t, y, r);
+    const SampledControllerResult rb = b.update(t, y, r.value, r.rate, r.acceleration);
     ASSERT_TRUE(same_bits(ra.tau, rb.tau));
   }
 }
 
 // --- Configuration -----------------------------------------------------------------------------
 
-std::string construction_error(const ControllerKernelParameters& p) {
+std::string construction_error(const SampledControllerParameters& p) {
   try {
-    OutputFeedbackController c(p);
+    SampledController c(p);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -218,10 +218,10 @@ std::string construction_error(const ControllerKernelParameters& p) {
 }
 
 TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
-  ControllerKernelParameters p;
+  SampledControllerParameters p;
   p.period = -0.01;
   EXPECT_EQ(construction_error(p),
-            "ControllerKernelParameters.period: -0.01 is out of range; allowed: period > 0 [s]");
+            "SampledControllerParameters.period: -0.01 is out of range; allowed: period > 0 [s]");
   p = {};
   p.period = std::nan("");
   EXPECT_NE(
@@ -230,7 +230,7 @@ TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
   p = {};
   p.substeps = 0;
   EXPECT_EQ(construction_error(p),
-            "ControllerKernelParameters.substeps: 0 is out of range; allowed: an integer, 1 <= "
+            "SampledControllerParameters.substeps: 0 is out of range; allowed: an integer, 1 <= "
             "substeps <= 100000");
   p = {};
   p.substeps = 1;  // h = 10 ms > T_f = 5 ms
@@ -240,12 +240,12 @@ TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
   p = {};
   p.integrator = static_cast<Integrator>(7);
   EXPECT_EQ(construction_error(p),
-            "ControllerKernelParameters.integrator: 7 is out of range; allowed: Integrator::rk4 "
+            "SampledControllerParameters.integrator: 7 is out of range; allowed: Integrator::rk4 "
             "or Integrator::euler");
   p = {};
   p.controller.law.alpha[2] = 2.5;
   EXPECT_EQ(construction_error(p),
-            "ControllerKernelParameters.controller.law.alpha[2]: 2.5 is out of range; allowed: "
+            "SampledControllerParameters.controller.law.alpha[2]: 2.5 is out of range; allowed: "
             "1 (SMC) or 1 < alpha < 2 (a terminal surface needs alpha inside (1, 2))");
   p = {};
   p.controller.law.gain.leakage[0] = 0.0;
@@ -260,7 +260,7 @@ TEST(KernelConfiguration, BadValuesAreRejectedAtConstructionWithFieldAndRange) {
   p.thrusters.max_backward = 1.0;
   EXPECT_NE(construction_error(p).find("thrusters.max_backward: 1 is out of range"),
             std::string::npos);
-  EXPECT_NO_THROW(OutputFeedbackController{ControllerKernelParameters{}});
+  EXPECT_NO_THROW(SampledController{SampledControllerParameters{}});
 }
 
 // --- Sampled-data simulation --------------------------------------------------------------------

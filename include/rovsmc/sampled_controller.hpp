@@ -31,7 +31,7 @@ namespace rovsmc {
 
 /// Everything the kernel needs. Defaults: the paper's nominal model (0.8 x Table I), Table I's
 /// thrusters, ANTSMC (Table II), 100 Hz with 50 RK4 sub-steps (h = 0.2 ms, the paper's step).
-struct ControllerKernelParameters {
+struct SampledControllerParameters {
   /// The model the observer and the law use (M0, C0, D0, g0).
   VehicleParameters nominal_vehicle = scaled(VehicleParameters{}, 0.8);
   ThrusterParameters thrusters;  ///< allocation B+, limits (the lag is not used here)
@@ -44,14 +44,14 @@ struct ControllerKernelParameters {
 };
 
 /// Throws std::invalid_argument naming the first invalid field, its value and the allowed
-/// range, e.g. "ControllerKernelParameters.period: -1 is out of range; allowed: period > 0 [s]".
+/// range, e.g. "SampledControllerParameters.period: -1 is out of range; allowed: period > 0 [s]".
 /// The nominal vehicle, thrusters and controller take the scenario's ranges and messages
 /// (docs/scenario-keys.md), e.g. "...nominal_vehicle.weight: 0 is out of range; allowed:
 /// weight > 0"; a non-finite value "is not a finite number".
-void validate(const ControllerKernelParameters& parameters);
+void validate(const SampledControllerParameters& parameters);
 
 /// The result of one update: what to apply and what the controller believes.
-struct ControllerKernelResult {
+struct SampledControllerResult {
   double time = 0.0;                     ///< t_k given to update() [s]
   Vec5 command = Vec5::Zero();           ///< f_k, thruster commands to apply and hold [N]
   Vec4 tau = Vec4::Zero();               ///< tau_k, before allocation [N, N m]
@@ -64,13 +64,13 @@ struct ControllerKernelResult {
 
 /// The observer-based controller as a sampled-data component. Owns its state; not
 /// thread-safe (one instance per vehicle), cheap to copy.
-class OutputFeedbackController {
+class SampledController {
  public:
   /// Validates `parameters` (see validate()); throws std::invalid_argument. Starts reset to
   /// eta_hat = nu_hat = 0.
-  explicit OutputFeedbackController(const ControllerKernelParameters& parameters = {});
+  explicit SampledController(const SampledControllerParameters& parameters = {});
 
-  const ControllerKernelParameters& parameters() const { return parameters_; }
+  const SampledControllerParameters& parameters() const { return parameters_; }
   /// The controller's equations, shared with the continuous simulation.
   const OutputFeedbackLaw& law() const { return law_; }
 
@@ -80,26 +80,26 @@ class OutputFeedbackController {
 
   /// One control period (see the header comment). `reference`: eta_d, eta_d_dot, eta_d_ddot
   /// at t_k, from any source (SignalSample is three plain 4-vectors).
-  const ControllerKernelResult& update(double t, const Vec4& measured_eta,
-                                       const SignalSample& reference) noexcept;
+  const SampledControllerResult& update(double t, const Vec4& measured_eta,
+                                        const SignalSample& reference) noexcept;
   /// The same, with the reference's three vectors given apart (a vehicle's own guidance).
-  const ControllerKernelResult& update(double t, const Vec4& measured_eta, const Vec4& eta_d,
-                                       const Vec4& eta_d_dot, const Vec4& eta_d_ddot) noexcept;
+  const SampledControllerResult& update(double t, const Vec4& measured_eta, const Vec4& eta_d,
+                                        const Vec4& eta_d_dot, const Vec4& eta_d_ddot) noexcept;
 
   /// The controller state after the latest update (or reset).
   const ControllerState& state() const { return state_; }
   /// The latest result (zero before the first update).
-  const ControllerKernelResult& result() const { return result_; }
+  const SampledControllerResult& result() const { return result_; }
   /// Number of updates since the last reset.
   long long updates() const { return updates_; }
 
  private:
-  ControllerKernelParameters parameters_;
+  SampledControllerParameters parameters_;
   OutputFeedbackLaw law_;
   double substep_;  // h = T / N [s]
   ControllerState state_;
   ControllerOutput held_;  // the previous output: f_(k-1) and s_(k-1)
-  ControllerKernelResult result_;
+  SampledControllerResult result_;
   long long updates_ = 0;
 };
 

@@ -1,4 +1,4 @@
-#include "rovsmc/controller.hpp"
+#include "rovsmc/sampled_controller.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -13,13 +13,13 @@ namespace {
 
 [[noreturn]] void reject(const std::string& field, const std::string& problem,
                          const std::string& allowed) {
-  throw std::invalid_argument("ControllerKernelParameters." + field + ": " + problem +
+  throw std::invalid_argument("SampledControllerParameters." + field + ": " + problem +
                               "; allowed: " + allowed);
 }
 
 }  // namespace
 
-void validate(const ControllerKernelParameters& p) {
+void validate(const SampledControllerParameters& p) {
   // The scenario's rules (scenario_fields.hpp). A valid configuration is checked without
   // allocating (the sampled simulation builds its kernel inside simulate(), which allocates
   // nothing).
@@ -50,28 +50,28 @@ void validate(const ControllerKernelParameters& p) {
 }
 
 namespace {
-const ControllerKernelParameters& validated(const ControllerKernelParameters& p) {
+const SampledControllerParameters& validated(const SampledControllerParameters& p) {
   validate(p);
   return p;
 }
 }  // namespace
 
-OutputFeedbackController::OutputFeedbackController(const ControllerKernelParameters& p)
+SampledController::SampledController(const SampledControllerParameters& p)
     : parameters_(validated(p)),
       law_(VehicleModel(p.nominal_vehicle), Thrusters(p.thrusters), p.controller),
       substep_(p.period / p.substeps) {
   reset(Vec4::Zero(), Vec4::Zero());
 }
 
-void OutputFeedbackController::reset(const Vec4& eta_hat0, const Vec4& nu_hat0) noexcept {
+void SampledController::reset(const Vec4& eta_hat0, const Vec4& nu_hat0) noexcept {
   state_ = law_.initial_state(eta_hat0, nu_hat0);
   held_ = ControllerOutput{};
-  result_ = ControllerKernelResult{};
+  result_ = SampledControllerResult{};
   updates_ = 0;
 }
 
-const ControllerKernelResult& OutputFeedbackController::update(
-    double t, const Vec4& measured_eta, const SignalSample& reference) noexcept {
+const SampledControllerResult& SampledController::update(double t, const Vec4& measured_eta,
+                                                         const SignalSample& reference) noexcept {
   const PositionMeasurement y = PositionMeasurement::of(measured_eta);
   if (updates_ > 0) {
     // 1. [t_(k-1), t_k]: y_k, f_(k-1) and s_(k-1) held; N sub-steps of h = T / N.
@@ -109,10 +109,9 @@ const ControllerKernelResult& OutputFeedbackController::update(
   return result_;
 }
 
-const ControllerKernelResult& OutputFeedbackController::update(double t, const Vec4& measured_eta,
-                                                               const Vec4& eta_d,
-                                                               const Vec4& eta_d_dot,
-                                                               const Vec4& eta_d_ddot) noexcept {
+const SampledControllerResult& SampledController::update(double t, const Vec4& measured_eta,
+                                                         const Vec4& eta_d, const Vec4& eta_d_dot,
+                                                         const Vec4& eta_d_ddot) noexcept {
   return update(t, measured_eta, SignalSample{eta_d, eta_d_dot, eta_d_ddot});
 }
 
