@@ -42,6 +42,108 @@ bool refuse_unknown_command(const CLI::App& app, int argc, char** argv) {
   return true;
 }
 
+// Every subcommand's options, filled in by CLI11, and which subcommand was given.
+struct Commands {
+  rovsmc::cli::RunOptions run;
+  rovsmc::cli::PaperOptions paper;
+  rovsmc::cli::PlotOptions plot;
+  rovsmc::cli::ScenarioSource show;
+  bool keys = false;
+  rovsmc::cli::ScenarioSource check;
+  rovsmc::cli::StudyOptions study;
+  rovsmc::cli::StudyMergeOptions merge;
+  CLI::App* run_cmd = nullptr;
+  CLI::App* paper_cmd = nullptr;
+  CLI::App* plot_cmd = nullptr;
+  CLI::App* scenario_cmd = nullptr;
+  CLI::App* check_cmd = nullptr;
+  CLI::App* study_cmd = nullptr;
+  CLI::App* merge_cmd = nullptr;
+};
+
+void add_simulation_commands(CLI::App& app, Commands& c) {
+  c.run_cmd = app.add_subcommand(
+      "run", "Simulate controllers; write DIR/NAME.csv per controller and DIR/metrics.json");
+  add_scenario_options(*c.run_cmd, c.run.scenario);
+  c.run_cmd->add_option("--controller", c.run.controllers,
+                        "Controller to run (repeatable; default: every controller in the "
+                        "scenario)");
+  c.run_cmd->add_option("--out", c.run.out_dir, "Output directory")->capture_default_str();
+  c.run_cmd->add_flag("--quiet,-q", c.run.quiet, "Print nothing on success");
+
+  c.paper_cmd = app.add_subcommand(
+      "paper",
+      "Reproduce the paper: six runs (ANTSMC, NTSMC, SMC; sgn and boundary layer), "
+      "DIR/data/*.csv, DIR/metrics.json, DIR/figures/fig03..fig19 (PNG, SVG), DIR/report.md");
+  add_scenario_options(*c.paper_cmd, c.paper.scenario);
+  c.paper_cmd->add_option("--out", c.paper.out_dir, "Output directory")->capture_default_str();
+  c.paper_cmd
+      ->add_option("--boundary-layer", c.paper.boundary_layer,
+                   "Delta of eq. (65) for the second set of runs")
+      ->capture_default_str();
+  c.paper_cmd->add_flag("--quiet,-q", c.paper.quiet, "Print nothing on success");
+
+  c.plot_cmd = app.add_subcommand(
+      "plot", "Redraw the figures and report.md of `rovsmc paper` from its CSVs, no simulation");
+  c.plot_cmd->add_option("DIR", c.plot.dir, "Output directory of `rovsmc paper`")->required();
+  c.plot_cmd->add_flag("--figures-only", c.plot.figures_only, "Do not rewrite report.md");
+  c.plot_cmd->add_flag("--quiet,-q", c.plot.quiet, "Print nothing on success");
+}
+
+void add_scenario_commands(CLI::App& app, Commands& c) {
+  c.scenario_cmd = app.add_subcommand(
+      "scenario", "Print the resolved scenario as YAML (reads back with --scenario)");
+  add_scenario_options(*c.scenario_cmd, c.show);
+  c.scenario_cmd->add_flag("--keys", c.keys,
+                           "Print every scenario key with its unit, default and allowed range "
+                           "as Markdown instead (docs/scenario-keys.md)");
+
+  c.check_cmd = app.add_subcommand("check", "Validate a scenario file without running it");
+  c.check_cmd->add_option("FILE", c.check.file, "Scenario YAML file")->required();
+  c.check_cmd->add_option("--set", c.check.overrides, "Override one scenario key (repeatable)");
+  add_force_option(*c.check_cmd, c.check);
+}
+
+void add_study_commands(CLI::App& app, Commands& c) {
+  c.study_cmd = app.add_subcommand(
+      "study",
+      "Robustness study (Monte Carlo, sweeps): run every sample for every controller; write "
+      "DIR/runs.csv, DIR/summary.json, DIR/summary.md, DIR/figures (docs/studies.md)");
+  CLI::App& study = *c.study_cmd;
+  study.add_option("FILE", c.study.file, "Study YAML file");
+  study.add_option("--samples", c.study.samples, "Override the study file's sample count, N >= 1");
+  study.add_option("--threads", c.study.threads,
+                   "Worker threads (default: every core; at most one per core and sample)");
+  study.add_option("--out", c.study.out_dir, "Output directory")->capture_default_str();
+  study.add_option("--shard", c.study.shard,
+                   "Run only samples i with i mod N = I-1 and write a shard for "
+                   "`rovsmc study merge`, I/N");
+  study.add_flag("--no-plots", c.study.no_plots, "Do not draw DIR/figures");
+  study.add_flag("--quiet,-q", c.study.quiet, "Print nothing on success, no progress bar");
+  study.require_subcommand(0, 1);
+  c.merge_cmd = study.add_subcommand(
+      "merge", "Merge the shards of `rovsmc study --shard I/N` into one study's outputs");
+  c.merge_cmd->add_option("--out", c.merge.out_dir,
+                          "Output directory (without --out: the first positional, DIR_OUT)");
+  c.merge_cmd->add_option("SHARD_DIR", c.merge.shard_dirs,
+                          "[DIR_OUT] SHARD_DIR...: the shard output directories");
+  c.merge_cmd->add_flag("--no-plots", c.merge.no_plots, "Do not draw DIR/figures");
+  c.merge_cmd->add_flag("--quiet,-q", c.merge.quiet, "Print nothing on success");
+}
+
+int dispatch(const Commands& c) {
+  using namespace rovsmc::cli;
+  if (*c.run_cmd) return run_command(c.run);
+  if (*c.paper_cmd) return paper_command(c.paper);
+  if (*c.plot_cmd) return plot_command(c.plot);
+  if (*c.scenario_cmd && c.keys) return (std::cout << rovsmc::scenario_keys_markdown(), kExitOk);
+  if (*c.scenario_cmd) return scenario_command(c.show);
+  if (*c.check_cmd) return check_command(c.check);
+  if (*c.merge_cmd) return study_merge_command(c.merge);
+  if (*c.study_cmd) return study_command(c.study);
+  return kExitBadInput;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -53,96 +155,20 @@ int main(int argc, char** argv) {
       "rovsmc"};
   app.set_version_flag("--version", std::string("rovsmc ") + ROVSMC_VERSION);
   app.require_subcommand(1);
-
-  RunOptions run;
-  CLI::App* run_cmd = app.add_subcommand(
-      "run", "Simulate controllers; write DIR/NAME.csv per controller and DIR/metrics.json");
-  add_scenario_options(*run_cmd, run.scenario);
-  run_cmd->add_option("--controller", run.controllers,
-                      "Controller to run (repeatable; default: every controller in the scenario)");
-  run_cmd->add_option("--out", run.out_dir, "Output directory")->capture_default_str();
-  run_cmd->add_flag("--quiet,-q", run.quiet, "Print nothing on success");
-
-  PaperOptions paper;
-  CLI::App* paper_cmd = app.add_subcommand(
-      "paper",
-      "Reproduce the paper: six runs (ANTSMC, NTSMC, SMC; sgn and boundary layer), "
-      "DIR/data/*.csv, DIR/metrics.json, DIR/figures/fig03..fig19 (PNG, SVG), DIR/report.md");
-  add_scenario_options(*paper_cmd, paper.scenario);
-  paper_cmd->add_option("--out", paper.out_dir, "Output directory")->capture_default_str();
-  paper_cmd
-      ->add_option("--boundary-layer", paper.boundary_layer,
-                   "Delta of eq. (65) for the second set of runs")
-      ->capture_default_str();
-  paper_cmd->add_flag("--quiet,-q", paper.quiet, "Print nothing on success");
-
-  PlotOptions plot;
-  CLI::App* plot_cmd = app.add_subcommand(
-      "plot", "Redraw the figures and report.md of `rovsmc paper` from its CSVs, no simulation");
-  plot_cmd->add_option("DIR", plot.dir, "Output directory of `rovsmc paper`")->required();
-  plot_cmd->add_flag("--figures-only", plot.figures_only, "Do not rewrite report.md");
-  plot_cmd->add_flag("--quiet,-q", plot.quiet, "Print nothing on success");
-
-  ScenarioSource show;
-  CLI::App* scenario_cmd = app.add_subcommand(
-      "scenario", "Print the resolved scenario as YAML (reads back with --scenario)");
-  add_scenario_options(*scenario_cmd, show);
-  bool keys = false;
-  scenario_cmd->add_flag("--keys", keys,
-                         "Print every scenario key with its unit, default and allowed range as "
-                         "Markdown instead (docs/scenario-keys.md)");
-
-  ScenarioSource check;
-  CLI::App* check_cmd = app.add_subcommand("check", "Validate a scenario file without running it");
-  check_cmd->add_option("FILE", check.file, "Scenario YAML file")->required();
-  check_cmd->add_option("--set", check.overrides, "Override one scenario key (repeatable)");
-  add_force_option(*check_cmd, check);
-
-  StudyOptions study;
-  CLI::App* study_cmd = app.add_subcommand(
-      "study",
-      "Robustness study (Monte Carlo, sweeps): run every sample for every controller; write "
-      "DIR/runs.csv, DIR/summary.json, DIR/summary.md, DIR/figures (docs/studies.md)");
-  study_cmd->add_option("FILE", study.file, "Study YAML file");
-  study_cmd->add_option("--samples", study.samples,
-                        "Override the study file's sample count, N >= 1");
-  study_cmd->add_option("--threads", study.threads,
-                        "Worker threads (default: every core; at most one per core and sample)");
-  study_cmd->add_option("--out", study.out_dir, "Output directory")->capture_default_str();
-  study_cmd->add_option("--shard", study.shard,
-                        "Run only samples i with i mod N = I-1 and write a shard for "
-                        "`rovsmc study merge`, I/N");
-  study_cmd->add_flag("--no-plots", study.no_plots, "Do not draw DIR/figures");
-  study_cmd->add_flag("--quiet,-q", study.quiet, "Print nothing on success, no progress bar");
-  study_cmd->require_subcommand(0, 1);
-  StudyMergeOptions merge;
-  CLI::App* merge_cmd = study_cmd->add_subcommand(
-      "merge", "Merge the shards of `rovsmc study --shard I/N` into one study's outputs");
-  merge_cmd->add_option("--out", merge.out_dir,
-                        "Output directory (without --out: the first positional, DIR_OUT)");
-  merge_cmd->add_option("SHARD_DIR", merge.shard_dirs,
-                        "[DIR_OUT] SHARD_DIR...: the shard output directories");
-  merge_cmd->add_flag("--no-plots", merge.no_plots, "Do not draw DIR/figures");
-  merge_cmd->add_flag("--quiet,-q", merge.quiet, "Print nothing on success");
+  Commands commands;
+  add_simulation_commands(app, commands);
+  add_scenario_commands(app, commands);
+  add_study_commands(app, commands);
 
   if (refuse_unknown_command(app, argc, argv)) return kExitBadInput;
   try {
     app.parse(argc, argv);
-    if (*study_cmd && !*merge_cmd && study.file.empty()) {
+    if (*commands.study_cmd && !*commands.merge_cmd && commands.study.file.empty()) {
       throw CLI::RequiredError("FILE");
     }
   } catch (const CLI::ParseError& e) {
     const int status = app.exit(e);  // prints help, version or the usage error
     return status == 0 ? kExitOk : kExitBadInput;
   }
-
-  if (*run_cmd) return run_command(run);
-  if (*paper_cmd) return paper_command(paper);
-  if (*plot_cmd) return plot_command(plot);
-  if (*scenario_cmd && keys) return (std::cout << rovsmc::scenario_keys_markdown(), kExitOk);
-  if (*scenario_cmd) return scenario_command(show);
-  if (*check_cmd) return check_command(check);
-  if (*merge_cmd) return study_merge_command(merge);
-  if (*study_cmd) return study_command(study);
-  return kExitBadInput;
+  return dispatch(commands);
 }
