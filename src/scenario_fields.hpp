@@ -196,27 +196,29 @@ void fields(A& a, S& s) {
 /// The keys and range of one Derivatives4 block (surge, sway, heave, yaw).
 struct DerivativeKeys {
   std::array<std::string_view, kDof> names;
-  std::string_view unit;
+  std::string_view unit;      ///< of surge, sway and heave
+  std::string_view yaw_unit;  ///< of yaw
   Rule rule;
   std::string_view meaning;
 };
 
 inline constexpr DerivativeKeys kAddedMass{
     {"X_udot", "Y_vdot", "Z_wdot", "N_rdot"},
-    "kg; N_rdot kg m^2",
+    "kg",
+    "kg m^2/rad",
     kAnyFinite,  // either sign: only M = m - X_udot, ... > 0 matters (a relation)
     "added mass"};
 inline constexpr DerivativeKeys kLinearDamping{
-    {"X_u", "Y_v", "Z_w", "N_r"}, "kg/s; N_r kg m^2/(s rad)", kDamping, "linear damping"};
+    {"X_u", "Y_v", "Z_w", "N_r"}, "kg/s", "kg m^2/(s rad)", kDamping, "linear damping"};
 inline constexpr DerivativeKeys kQuadraticDamping{
-    {"X_uu", "Y_vv", "Z_ww", "N_rr"}, "kg/m; N_rr kg m^2/rad^2", kDamping, "quadratic damping"};
+    {"X_uu", "Y_vv", "Z_ww", "N_rr"}, "kg/m", "kg m^2/rad^2", kDamping, "quadratic damping"};
 
 template <class A, either<Derivatives4> D>
 void fields(A& a, D& d, const DerivativeKeys& k) {
   a.number({k.names[0], k.unit, k.rule, k.meaning}, d.surge);
   a.number({k.names[1], k.unit, k.rule, k.meaning}, d.sway);
   a.number({k.names[2], k.unit, k.rule, k.meaning}, d.heave);
-  a.number({k.names[3], k.unit, k.rule, k.meaning}, d.yaw);
+  a.number({k.names[3], k.yaw_unit, k.rule, k.meaning}, d.yaw);
 }
 
 // The plant (`vehicle`) and the nominal model (`nominal_vehicle`) take the same keys and ranges.
