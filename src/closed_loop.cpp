@@ -34,6 +34,35 @@ ClosedLoopState ClosedLoop::initial_state(const InitialConditions& initial) cons
   return s;
 }
 
+// The two bodies every right-hand side runs, inlined into each overload below.
+[[gnu::always_inline]] inline void ClosedLoop::plant_derivative(const TimeSignals& signals,
+                                                                const ClosedLoopState& x, double c,
+                                                                double s, const Vec5& command,
+                                                                ClosedLoopState& dx) const {
+  // Body frame, with the earth-fixed disturbance rotated in by the true heading.
+  const Vec4 nu = x.nu();
+  const Vec4 thrust_force = thrusters_.body_force(x.thrust());
+  const Vec4 disturbance = rotate_transposed(c, s, signals.disturbance);
+  dx.eta() = rotate(c, s, nu);
+  dx.nu() = plant_.acceleration(nu, thrust_force + disturbance);
+  dx.thrust() = thrusters_.lag_derivative(x.thrust(), command);
+}
+
+[[gnu::always_inline]] inline void ClosedLoop::derivative(
+    const TimeSignals& signals, const ClosedLoopState& x, double c, double s,
+    const PositionMeasurement& measured, ClosedLoopState& dx, ClosedLoopOutputs& out) const {
+  // Controller: eta_hat, nu_hat, the measured heading and the reference give tau, s and f_cmd,
+  // read from x and written to `out` in place.
+  controller_.output(x, measured.cos_psi, measured.sin_psi, signals.reference, out);
+  out.reference = signals.reference.value;
+
+  // Plant, driven by the command just computed.
+  plant_derivative(signals, x, c, s, out.command, dx);
+
+  // Observer (driven by the measured position and the force it believes is applied) and K.
+  controller_.derivative(x, controller_.inputs(measured, out.command, out.sliding_variable), dx);
+}
+
 void ClosedLoop::time_signals(double t, TimeSignals& signals) const {
   signals.reference = reference_.sample(t);
   signals.disturbance = disturbance_.value(t);
@@ -63,44 +92,11 @@ void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x
   derivative(signals, x, std::cos(psi), std::sin(psi), measured, dx, out);
 }
 
-void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x, double c,
-                            double s, const PositionMeasurement& measured, ClosedLoopState& dx,
-                            ClosedLoopOutputs& out) const {
-  // Controller: eta_hat, nu_hat, the measured heading and the reference give tau, s and f_cmd.
-  const ControllerState state{x.controller()};
-  ControllerOutput control;
-  controller_.output(state, measured.cos_psi, measured.sin_psi, signals.reference, control);
-  out.reference = signals.reference.value;
-  out.tau = control.tau;
-  out.sliding_variable = control.sliding_variable;
-  out.command = control.command;
-
-  // Plant, driven by the command just computed.
-  plant_derivative(signals, x, c, s, out.command, dx);
-
-  // Observer (driven by the measured position and the force it believes is applied) and K.
-  ControllerState rate;
-  controller_.derivative(state, controller_.inputs(measured, out.command, control.sliding_variable),
-                         rate);
-  dx.controller() = rate.x;
-}
-
 void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                   const Vec5& command, ClosedLoopState& dx) const {
   const double psi = x.eta()[3];
   plant_derivative(signals, x, std::cos(psi), std::sin(psi), command, dx);
   dx.controller().setZero();
-}
-
-void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x, double c,
-                                  double s, const Vec5& command, ClosedLoopState& dx) const {
-  // Body frame, with the earth-fixed disturbance rotated in by the true heading.
-  const Vec4 nu = x.nu();
-  const Vec4 thrust_force = thrusters_.body_force(x.thrust());
-  const Vec4 disturbance = rotate_transposed(c, s, signals.disturbance);
-  dx.eta() = rotate(c, s, nu);
-  dx.nu() = plant_.acceleration(nu, thrust_force + disturbance);
-  dx.thrust() = thrusters_.lag_derivative(x.thrust(), command);
 }
 
 }  // namespace rovsmc

@@ -44,7 +44,7 @@ struct ClosedLoopState {
   /// Evaluates a lazy combination of states (state_arithmetic.hpp) in one pass.
   template <class Expression>
   ClosedLoopState& operator=(const StateExpression<Expression>& e) {
-    x = e.vector;
+    detail::assign_by_packets(x, e.vector);
     return *this;
   }
 

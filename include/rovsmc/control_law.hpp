@@ -13,6 +13,8 @@
 // eqs. (63)-(64) need eta_d_ddot - J_dot nu_hat, with J_dot = r_hat dJ/dpsi.
 #pragma once
 
+#include <limits>
+
 #include "rovsmc/adaptive_gain.hpp"
 #include "rovsmc/signals.hpp"
 #include "rovsmc/types.hpp"
@@ -49,11 +51,48 @@ class ControlLaw {
   /// @param cos_psi, sin_psi of the measured heading
   /// @param reference eta_d and its first two derivatives
   /// @param switching_gain K in use (fixed, or the adaptive state)
+  /// (Inline: it runs in every RK4 stage, and the paper's three presets each take a body
+  /// compiled for their exponents; see evaluate_as.)
   void evaluate(const Vec4& eta_hat, const Vec4& nu_hat, double cos_psi, double sin_psi,
                 const SignalSample& reference, const Vec4& switching_gain,
-                ControlOutput& out) const;
+                ControlOutput& out) const {
+    switch (form_) {
+      case Form::antsmc:
+        return evaluate_as<9, 3>(eta_hat, nu_hat, cos_psi, sin_psi, reference, switching_gain, out);
+      case Form::ntsmc:
+        return evaluate_as<9, kNoPower>(eta_hat, nu_hat, cos_psi, sin_psi, reference,
+                                        switching_gain, out);
+      case Form::smc:
+        return evaluate_as<kLinear, kNoPower>(eta_hat, nu_hat, cos_psi, sin_psi, reference,
+                                              switching_gain, out);
+      case Form::general:
+        break;
+    }
+    evaluate_as<kAny, kAny>(eta_hat, nu_hat, cos_psi, sin_psi, reference, switching_gain, out);
+  }
 
  private:
+  // The exponents a body of evaluate_as is compiled for: alpha and phi in sevenths on every DOF
+  // (Table II: alpha = 9/7, phi = 3/7), alpha = 1 on every DOF (SMC), k2 = 0 on every DOF (no
+  // power term: NTSMC, SMC), or kAny, which reads the exponents at run time and covers every
+  // law. Each constant body performs the same operations as kAny on its law: the same bits.
+  static constexpr int kAny = 0;
+  static constexpr int kLinear = 7;
+  static constexpr int kNoPower = -1;
+  enum class Form : unsigned char { general, antsmc, ntsmc, smc };
+
+  template <int AlphaSevenths, int PhiSevenths>
+  [[gnu::always_inline]] void evaluate_as(const Vec4& eta_hat, const Vec4& nu_hat, double c,
+                                          double s, const SignalSample& reference,
+                                          const Vec4& switching_gain, ControlOutput& out) const;
+  // sig(e2)^alpha and sig(e2)^(2 - alpha) (kAny: alpha read at run time).
+  template <int AlphaSevenths>
+  [[gnu::always_inline]] void surface_powers(const packet::Real4& e2, packet::Real4& e2_alpha,
+                                             packet::Real4& e2_two_minus_alpha) const;
+  // k2 sig(s)^phi (kAny: phi and k2 read at run time).
+  template <int PhiSevenths>
+  [[gnu::always_inline]] packet::Real4 power_term(const packet::Real4& surface) const;
+
   VehicleModel model_;
   ControlLawParameters parameters_;
   Vec4 beta_alpha_inverse_;  // 1 / (beta alpha)
@@ -69,6 +108,103 @@ class ControlLaw {
   bool linear_surface_ = false;   // alpha = 1 on every DOF (SMC)
   bool power_gain_zero_ = false;  // k2 = 0 on every DOF (NTSMC, SMC)
   bool boundary_layer_ = false;   // Delta > 0 on some DOF
+  Form form_ = Form::general;     // the body of evaluate_as that evaluate() runs
 };
+
+template <int AlphaSevenths>
+inline void ControlLaw::surface_powers(const packet::Real4& e2, packet::Real4& e2_alpha,
+                                       packet::Real4& e2_two_minus_alpha) const {
+  // For alpha = n/7 on every DOF (Table II: 9/7) both come from one seventh root of |e2|;
+  // alpha = 1 (SMC) is e2 itself; any other exponents take std::pow per DOF.
+  if constexpr (AlphaSevenths == kLinear) {
+    e2_alpha = e2;
+    e2_two_minus_alpha = e2;
+  } else if constexpr (AlphaSevenths != kAny) {
+    sig_sevenths(e2, AlphaSevenths, 14 - AlphaSevenths, e2_alpha, e2_two_minus_alpha);
+  } else if (const int n = uniform_alpha_sevenths_; n > 0) {
+    sig_sevenths(e2, n, 14 - n, e2_alpha, e2_two_minus_alpha);
+  } else if (linear_surface_) {
+    e2_alpha = e2;
+    e2_two_minus_alpha = e2;
+  } else {
+    const ControlLawParameters& p = parameters_;
+    for (int i = 0; i < kDof; ++i) {
+      if (const int m = alpha_sevenths_[i]; m > 0) {
+        const double root = seventh_root(std::abs(e2[i]));
+        e2_alpha[i] = sig_sevenths(e2[i], root, m);
+        e2_two_minus_alpha[i] = sig_sevenths(e2[i], root, 14 - m);
+      } else {
+        e2_alpha[i] = sig(e2[i], p.alpha[i]);
+        e2_two_minus_alpha[i] = sig(e2[i], two_minus_alpha_[i]);
+      }
+    }
+  }
+}
+
+template <int PhiSevenths>
+inline packet::Real4 ControlLaw::power_term(const packet::Real4& surface) const {
+  using packet::Real4;
+  const ControlLawParameters& p = parameters_;
+  const Real4 k2 = packet::load(p.k2);
+  // With k2 = 0 on every DOF (NTSMC, eq. 63; SMC, eq. 64) it is a signed zero, bit for bit
+  // 0 sig(s)^phi wherever s is finite, and the power is not evaluated (a non-finite s gives
+  // 0 s = NaN, as 0 sig(s)^phi does).
+  if (PhiSevenths == kNoPower || (PhiSevenths == kAny && power_gain_zero_)) {
+    const Real4 finite = packet::broadcast(std::numeric_limits<double>::max());
+    const Real4 signed_zero = packet::select(surface < packet::broadcast(0.0),
+                                             packet::broadcast(-0.0), packet::broadcast(0.0));
+    return k2 * packet::select(packet::abs(surface) <= finite, signed_zero, surface);
+  }
+  if constexpr (PhiSevenths > 0) {
+    return k2 * sig_sevenths(surface, PhiSevenths);
+  } else {
+    if (const int n = uniform_phi_sevenths_; n > 0) return k2 * sig_sevenths(surface, n);
+    Real4 power;
+    for (int i = 0; i < kDof; ++i) {
+      const int m = phi_sevenths_[i];
+      power[i] = p.k2[i] * (m > 0 ? sig_sevenths(surface[i], seventh_root(std::abs(surface[i])), m)
+                                  : sig(surface[i], p.phi[i]));
+    }
+    return power;
+  }
+}
+
+template <int AlphaSevenths, int PhiSevenths>
+inline void ControlLaw::evaluate_as(const Vec4& eta_hat, const Vec4& nu_hat, double c, double s,
+                                    const SignalSample& reference, const Vec4& switching_gain,
+                                    ControlOutput& out) const {
+  using packet::Real4;
+  const ControlLawParameters& p = parameters_;
+  // Estimated tracking errors, earth-fixed (eq. 37).
+  const Real4 e1 = packet::load(eta_hat) - packet::load(reference.value);
+  const Real4 e2 = packet::load(rotate(c, s, nu_hat)) - packet::load(reference.rate);
+  Real4 e2_alpha;
+  Real4 e2_two_minus_alpha;
+  surface_powers<AlphaSevenths>(e2, e2_alpha, e2_two_minus_alpha);
+  // s = e1 + beta sig(e2)^alpha (eq. 39).
+  const Real4 surface = e1 + packet::load(p.beta) * e2_alpha;
+  // k2 sig(s)^phi, the power reaching term of eq. (41).
+  const Real4 power = power_term<PhiSevenths>(surface);
+  // The switching term: sgn(s), or sat(s / Delta) where a boundary layer is set (eq. 65).
+  Real4 switching = packet::sgn(surface);
+  if (boundary_layer_) {
+    switching =
+        packet::select(packet::load(p.boundary_layer) > packet::broadcast(0.0),
+                       packet::sat(surface * packet::load(boundary_layer_inverse_)), switching);
+  }
+  // The reaching terms (k1 s + k2 sig(s)^phi + sig(e2)^(2-alpha)) / (beta alpha) + K switch(s).
+  const Real4 reaching = (packet::load(p.k1) * surface + power + e2_two_minus_alpha) *
+                             packet::load(beta_alpha_inverse_) +
+                         packet::load(switching_gain) * switching;
+  // J_dot nu_hat = r_hat dJ/dpsi nu_hat (the yaw rate is not measured: r_hat = nu_hat[3]).
+  const double r_hat = nu_hat[3];
+  const Vec4 jdot_nu = make_vec4(r_hat * (-s * nu_hat[0] - c * nu_hat[1]),
+                                 r_hat * (c * nu_hat[0] - s * nu_hat[1]), 0.0, 0.0);
+  // tau1 + tau2 + tau3 = M0 J^T (eta_d_ddot - J_dot nu_hat - reaching) + C0 nu + D0 nu + g0.
+  const Vec4 desired_acceleration = reference.acceleration - jdot_nu - packet::to_vec4(reaching);
+  out.tau = model_.inertia().cwiseProduct(rotate_transposed(c, s, desired_acceleration)) +
+            model_.bias_forces(nu_hat);
+  out.sliding_variable = packet::to_vec4(surface);
+}
 
 }  // namespace rovsmc

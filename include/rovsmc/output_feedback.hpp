@@ -39,7 +39,7 @@ struct ControllerState {
   /// Evaluates a lazy combination of states (state_arithmetic.hpp) in one pass.
   template <class Expression>
   ControllerState& operator=(const StateExpression<Expression>& e) {
-    x = e.vector;
+    detail::assign_by_packets(x, e.vector);
     return *this;
   }
 
@@ -114,9 +114,13 @@ class OutputFeedbackLaw {
   }
 
   /// tau, s (eqs. 37-41) and f_cmd = clamp(B+ tau) (eq. 7) at `state`, with the measured
-  /// heading's cosine and sine and the reference sample eta_d, eta_d_dot, eta_d_ddot.
-  void output(const ControllerState& state, double cos_psi, double sin_psi,
-              const SignalSample& reference, ControllerOutput& out) const {
+  /// heading's cosine and sine and the reference sample eta_d, eta_d_dot, eta_d_ddot. `state`
+  /// is a ControllerState or anything with its named views (ClosedLoopState: no copy); `out`
+  /// has ControllerOutput's tau, command and sliding_variable (ControllerOutput,
+  /// ClosedLoopOutputs).
+  template <class State, class Output>
+  void output(const State& state, double cos_psi, double sin_psi, const SignalSample& reference,
+              Output& out) const {
     ControlOutput control;
     law_.evaluate(state.eta_hat(), state.nu_hat(), cos_psi, sin_psi, reference,
                   state.switching_gain(), control);
@@ -133,8 +137,11 @@ class OutputFeedbackLaw {
   }
 
   /// d/dt of the controller state: observer (eqs. 36/62) and K (eq. 40; zero when fixed).
-  [[gnu::always_inline]] void derivative(const ControllerState& state, const ControllerInputs& in,
-                                         ControllerState& rate) const {
+  /// `state` and `rate` are ControllerStates or anything with their named views
+  /// (ClosedLoopState: written in place).
+  template <class State, class Rate>
+  [[gnu::always_inline]] void derivative(const State& state, const ControllerInputs& in,
+                                         Rate& rate) const {
     const ObserverState o{state.eta_hat(), state.nu_hat(), state.filter(), state.gamma2()};
     ObserverState o_rate;
     observer_.derivative(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,

@@ -10,6 +10,9 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 #if !defined(__GNUC__)
 #error "rovsmc needs the GCC/Clang vector extension (packet.hpp): build with GCC or Clang"
@@ -36,7 +39,7 @@ inline Eigen::Matrix<double, 4, 1> to_vec4(const Real4& p) {
   return v;
 }
 
-inline Real4 broadcast(double a) {
+inline constexpr Real4 broadcast(double a) {
   return Real4{a, a, a, a};
 }
 
@@ -53,9 +56,34 @@ inline Real4 select(const Mask4& mask, const Real4& a, const Real4& b) {
   return from_bits((bits(a) & m) | (bits(b) & ~m));
 }
 
+/// The lanes' sign bits as bits 0-3 of an integer (with AVX one vmovmskpd, where the lanes
+/// taken one by one are four extractions).
+inline int lane_bits(const Mask4& mask) {
+#if defined(__AVX__)
+  return _mm256_movemask_pd(std::bit_cast<__m256d>(mask));
+#else
+  return (mask[0] < 0 ? 1 : 0) | (mask[1] < 0 ? 2 : 0) | (mask[2] < 0 ? 4 : 0) |
+         (mask[3] < 0 ? 8 : 0);
+#endif
+}
+
 /// True when any lane of the mask is.
 inline bool any(const Mask4& mask) {
-  return (mask[0] | mask[1] | mask[2] | mask[3]) != 0;
+  return lane_bits(mask) != 0;
+}
+/// True when every lane of the mask is.
+inline bool all(const Mask4& mask) {
+  return lane_bits(mask) == 0xF;
+}
+
+/// `p`, with where it points hidden from the optimizer. GCC 12 materializes every vector
+/// constant of four equal lanes with a broadcast instruction at each use (x86-64-v3 has no
+/// broadcast memory operand); a constant read through a pointer it cannot see into stays a
+/// memory operand of the arithmetic, one instruction fewer per use. The same values.
+template <class T>
+inline const T* opaque(const T* p) {
+  asm("" : "+r"(p));
+  return p;
 }
 
 inline constexpr std::uint64_t kSignBit = 0x8000'0000'0000'0000ull;
@@ -68,6 +96,16 @@ inline Real4 abs(const Real4& x) {
 /// |magnitude| with the sign of `sign`, per lane (std::copysign).
 inline Real4 copysign(const Real4& magnitude, const Real4& sign) {
   return from_bits((bits(magnitude) & ~kSignBit) | (bits(sign) & kSignBit));
+}
+
+/// a - b in lanes 0 and 2, a + b in lanes 1 and 3 (AVX: one vaddsubpd).
+inline Real4 subtract_add(const Real4& a, const Real4& b) {
+#if defined(__AVX__)
+  return std::bit_cast<Real4>(
+      _mm256_addsub_pd(std::bit_cast<__m256d>(a), std::bit_cast<__m256d>(b)));
+#else
+  return __builtin_shufflevector(a - b, a + b, 0, 5, 2, 7);
+#endif
 }
 
 /// sgn per lane, as the scalar sgn of types.hpp: sgn(0) = 0, sgn(NaN) = 0.

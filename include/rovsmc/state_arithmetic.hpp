@@ -14,6 +14,27 @@ namespace rovsmc {
 template <class T>
 inline constexpr bool is_state = false;
 
+namespace detail {
+/// dst = src, or dst += src, for a fixed-size vector and an expression of its size: the
+/// leading multiple of four elements as one block and the rest apart. Eigen evaluates a block
+/// of 4k doubles with 4-wide packets, where for the closed loop's 33 it takes 2-wide ones; each
+/// element gets the same operations either way.
+template <class Dst, class Src>
+void assign_by_packets(Dst& dst, const Src& src) {
+  constexpr int n = Dst::SizeAtCompileTime;
+  constexpr int body = n / 4 * 4;
+  dst.template head<body>() = src.template head<body>();
+  if constexpr (body < n) dst.template tail<n - body>() = src.template tail<n - body>();
+}
+template <class Dst, class Src>
+void add_by_packets(Dst& dst, const Src& src) {
+  constexpr int n = Dst::SizeAtCompileTime;
+  constexpr int body = n / 4 * 4;
+  dst.template head<body>() += src.template head<body>();
+  if constexpr (body < n) dst.template tail<n - body>() += src.template tail<n - body>();
+}
+}  // namespace detail
+
 /// A linear combination of states not yet evaluated; converts to (and assigns to) a state.
 template <class Expression>
 struct StateExpression {
@@ -22,7 +43,7 @@ struct StateExpression {
   requires is_state<State>
   operator State() const {  // implicit: it stands for a state
     State s;
-    s.x = vector;
+    detail::assign_by_packets(s.x, vector);
     return s;
   }
 };
@@ -59,7 +80,7 @@ auto operator*(double h, const A& a) {
 }
 template <class State, class A>
 requires is_state<State> && detail::is_state_operand<A> State& operator+=(State& a, const A& b) {
-  a.x += detail::vector_of(b);
+  detail::add_by_packets(a.x, detail::vector_of(b));
   return a;
 }
 

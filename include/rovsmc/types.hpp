@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "rovsmc/packet.hpp"
 
@@ -84,8 +85,28 @@ inline constexpr double kTwoToSevenths[7] = {1.0,
 inline double two_to_sevenths(std::uint64_t j) {
   return kTwoToSevenths[j];
 }
-inline packet::Real4 two_to_sevenths(const packet::Bits4& j) {
-#if defined(__clang__)
+[[gnu::always_inline]] inline packet::Real4 two_to_sevenths(const packet::Bits4& j) {
+#if defined(__AVX2__) && !defined(__AVX512VL__)
+  // AVX2 has no two-register permute of doubles: the table's halves as eight floats each, one
+  // vpermps per half (double j is floats 2j, 2j + 1; the index's low three bits pick, so j and
+  // j - 4 alike), and bit 2 of j chooses the half. Eight instructions, where GCC builds
+  // __builtin_shuffle from twelve.
+  struct Table {
+    packet::Real4 low, high;
+    packet::Bits4 odd;  // 1 << 32: the second float of each double
+  };
+  alignas(32) static constexpr Table kTable = {
+      {kTwoToSevenths[0], kTwoToSevenths[1], kTwoToSevenths[2], kTwoToSevenths[3]},
+      {kTwoToSevenths[4], kTwoToSevenths[5], kTwoToSevenths[6], 0.0},
+      {1ull << 32, 1ull << 32, 1ull << 32, 1ull << 32}};
+  const Table* t = packet::opaque(&kTable);
+  const packet::Bits4 j2 = j + j;
+  const __m256i index = std::bit_cast<__m256i>((j2 + (j2 << 32)) + t->odd);
+  const __m256 low = _mm256_permutevar8x32_ps(std::bit_cast<__m256>(t->low), index);
+  const __m256 high = _mm256_permutevar8x32_ps(std::bit_cast<__m256>(t->high), index);
+  return std::bit_cast<packet::Real4>(_mm256_blendv_pd(
+      std::bit_cast<__m256d>(low), std::bit_cast<__m256d>(high), std::bit_cast<__m256d>(j << 61)));
+#elif defined(__clang__)
   return packet::Real4{kTwoToSevenths[j[0]], kTwoToSevenths[j[1]], kTwoToSevenths[j[2]],
                        kTwoToSevenths[j[3]]};
 #else
@@ -100,9 +121,53 @@ inline packet::Real4 two_to_sevenths(const packet::Bits4& j) {
 /// e 9363 by shifts and additions (9363 = 2^13 + 2^10 + 2^7 + 2^4 + 2^1 + 1): a 64-bit
 /// vector multiply is slow (AVX-512's vpmullq: 15 cycles) or missing (AVX2).
 template <class Bits>
-Bits times_9363(const Bits& e) {
+[[gnu::always_inline]] inline Bits times_9363(const Bits& e) {
   const Bits e9 = (e << 3) + e;
   return ((e9 << 10) + (e << 7)) + ((e9 << 1) + e);
+}
+
+/// The constants of seventh_root_of_normal, as values of its Real and Bits (a double or a
+/// packet of four equal lanes).
+template <class Real, class Bits>
+struct SeventhRootConstants {
+  static constexpr Real real(double v) {
+    if constexpr (std::is_same_v<Real, double>) {
+      return v;
+    } else {
+      return Real{v, v, v, v};
+    }
+  }
+  static constexpr Bits bits(std::uint64_t v) {
+    if constexpr (std::is_same_v<Bits, std::uint64_t>) {
+      return v;
+    } else {
+      return Bits{v, v, v, v};
+    }
+  }
+  Bits exponent_field = bits(0x7FFu);
+  Bits six = bits(6u);
+  Bits mantissa = bits(0x000F'FFFF'FFFF'FFFFull);
+  Bits one_exponent = bits(std::uint64_t{1023} << 52);
+  Bits bias = bits(1023u);
+  Bits scale_bias = bits(876u);
+  Real c0 = real(0.7010787819040938), c1 = real(0.6565584003994789);
+  Real c2 = real(-0.7393008633693546), c3 = real(0.6649075812394486);
+  Real c4 = real(-0.4227563282858268), c5 = real(0.18306868071028656);
+  Real c6 = real(-0.05136579443202818), c7 = real(0.00842259891666954);
+  Real c8 = real(-0.00061305318523133);
+  Real one = real(1.0);
+  Real one_seventh = real(1.0 / 7.0);
+};
+
+/// The constants for Real and Bits; for a packet behind packet::opaque (memory operands).
+template <class Real, class Bits>
+const SeventhRootConstants<Real, Bits>& seventh_root_constants() {
+  alignas(32) static constexpr SeventhRootConstants<Real, Bits> kConstants{};
+  if constexpr (std::is_same_v<Real, double>) {
+    return kConstants;
+  } else {
+    return *packet::opaque(&kConstants);
+  }
 }
 
 /// x^(1/7) for a normal double x > 0 (see seventh_root): one body for a double and for a
@@ -114,14 +179,14 @@ Bits times_9363(const Bits& e) {
 /// is exact. Written for a short dependency chain: the polynomial by Estrin's scheme, 1/y off
 /// the critical path.
 template <class Real, class Bits>
-Real seventh_root_of_normal(const Real& x) {
-  constexpr std::uint64_t kMantissa = 0x000F'FFFF'FFFF'FFFFull;
+[[gnu::always_inline]] inline Real seventh_root_of_normal(const Real& x) {
+  const SeventhRootConstants<Real, Bits>& c = seventh_root_constants<Real, Bits>();
   const auto bits = std::bit_cast<Bits>(x);
   // Biased exponent e + 1023 (the sign bit masked off, so any bit pattern gives j in [0, 7));
   // e + 1029 = 7 (k + 147) + j keeps the division unsigned. The quotient by 7 as a
   // multiplication (some tunings emit a slow div for a constant divisor), exact for every
   // exponent field (checked at compile time).
-  const Bits biased = ((bits >> 52) & 0x7FFu) + 6u;
+  const Bits biased = ((bits >> 52) & c.exponent_field) + c.six;
   static_assert([] {
     for (std::uint64_t e = 0; e < 2048u + 6u; ++e) {
       if ((e * 9363u) >> 16 != e / 7u) return false;
@@ -130,22 +195,23 @@ Real seventh_root_of_normal(const Real& x) {
   }());
   const Bits quotient = times_9363(biased) >> 16;  // k + 147
   const Bits j = biased - ((quotient << 3) - quotient);
-  const Real m = std::bit_cast<Real>((bits & kMantissa) | (std::uint64_t{1023} << 52));
-  const Real y = std::bit_cast<Real>((bits & kMantissa) | ((1023u + j) << 52));
+  const Bits fraction = bits & c.mantissa;
+  const Real m = std::bit_cast<Real>(fraction | c.one_exponent);
+  const Real y = std::bit_cast<Real>(fraction | ((c.bias + j) << 52));
   const Real m2 = m * m;
   const Real m4 = m2 * m2;
-  const Real p01 = 0.7010787819040938 + 0.6565584003994789 * m;
-  const Real p23 = -0.7393008633693546 + 0.6649075812394486 * m;
-  const Real p45 = -0.4227563282858268 + 0.18306868071028656 * m;
-  const Real p67 = -0.05136579443202818 + 0.00842259891666954 * m;
-  const Real m_root = (p01 + p23 * m2) + (p45 + p67 * m2) * m4 + -0.00061305318523133 * (m4 * m4);
+  const Real p01 = c.c0 + c.c1 * m;
+  const Real p23 = c.c2 + c.c3 * m;
+  const Real p45 = c.c4 + c.c5 * m;
+  const Real p67 = c.c6 + c.c7 * m;
+  const Real m_root = (p01 + p23 * m2) + (p45 + p67 * m2) * m4 + c.c8 * (m4 * m4);
   const Real r = m_root * two_to_sevenths(j);
   // Newton on f(r) = r^7 - y: r - r (r^7 / y - 1) / 7, with r^7 / y = r^4 (r^2 (r / y)).
   const Real r2 = r * r;
-  const Real ratio = (r2 * r2) * (r2 * (r * (1.0 / y)));
+  const Real ratio = (r2 * r2) * (r2 * (r * (c.one / y)));
   // 2^k (a normal double built from its exponent bits) scales both terms exactly.
-  const Real two_to_k = std::bit_cast<Real>((quotient + 876u) << 52);
-  return (r * two_to_k) - ((r * (1.0 / 7.0)) * two_to_k) * (ratio - 1.0);
+  const Real two_to_k = std::bit_cast<Real>((quotient + c.scale_bias) << 52);
+  return (r * two_to_k) - ((r * c.one_seventh) * two_to_k) * (ratio - c.one);
 }
 
 /// |x|^(n/7) from a = |x| > 0 finite, root = a^(1/7) and n = 7q + m, 0 < m < 7: the fraction
@@ -153,7 +219,8 @@ Real seventh_root_of_normal(const Real& x) {
 /// Every partial result is a power of |x| between |x|^(m/7) and the result, so none overflows
 /// or underflows unless the result does. One body for a double and a packet of four.
 template <class Real>
-Real power_in_sevenths_of_positive(const Real& a, const Real& r, int n) {
+[[gnu::always_inline]] inline Real power_in_sevenths_of_positive(const Real& a, const Real& r,
+                                                                 int n) {
   Real power;
   switch (n % 7) {
     case 1:
@@ -241,6 +308,52 @@ inline packet::Real4 sig_sevenths(const packet::Real4& x, const packet::Real4& r
     for (int i = 0; i < 4; ++i) out[i] = sig_sevenths(x[i], root[i], n);
   }
   return out;
+}
+
+namespace detail {
+/// True when every lane of `magnitude` (>= 0) is a normal double, DBL_MIN <= m <= DBL_MAX: the
+/// lanes where seventh_root and sig_sevenths meet none of their special cases.
+inline bool all_normal(const packet::Real4& magnitude) {
+  struct Limits {
+    packet::Real4 smallest, largest;
+  };
+  alignas(32) static constexpr Limits kLimits = {
+      packet::broadcast(std::numeric_limits<double>::min()),
+      packet::broadcast(std::numeric_limits<double>::max())};
+  const Limits* l = packet::opaque(&kLimits);
+  return packet::all((magnitude >= l->smallest) & (magnitude <= l->largest));
+}
+}  // namespace detail
+
+/// sig(x)^(n/7) per lane, the root taken here: bit for bit
+/// sig_sevenths(x, seventh_root(|x|), n). When every |x| is a normal double (one test; every
+/// stage of a run but the rare exact zero) the special cases of both are skipped. Inline, so
+/// that a constant n folds into the operations it selects.
+[[gnu::always_inline]] inline packet::Real4 sig_sevenths(const packet::Real4& x, int n) {
+  const packet::Real4 magnitude = packet::abs(x);
+  if (n % 7 != 0 && detail::all_normal(magnitude)) [[likely]] {
+    const packet::Real4 root =
+        detail::seventh_root_of_normal<packet::Real4, packet::Bits4>(magnitude);
+    return packet::copysign(detail::power_in_sevenths_of_positive(magnitude, root, n), x);
+  }
+  return sig_sevenths(x, seventh_root(magnitude), n);
+}
+
+/// sig(x)^(n/7) and sig(x)^(m/7) per lane from one seventh root, as sig_sevenths(x, n) and
+/// sig_sevenths(x, m).
+[[gnu::always_inline]] inline void sig_sevenths(const packet::Real4& x, int n, int m,
+                                                packet::Real4& x_n, packet::Real4& x_m) {
+  const packet::Real4 magnitude = packet::abs(x);
+  if (n % 7 != 0 && m % 7 != 0 && detail::all_normal(magnitude)) [[likely]] {
+    const packet::Real4 root =
+        detail::seventh_root_of_normal<packet::Real4, packet::Bits4>(magnitude);
+    x_n = packet::copysign(detail::power_in_sevenths_of_positive(magnitude, root, n), x);
+    x_m = packet::copysign(detail::power_in_sevenths_of_positive(magnitude, root, m), x);
+    return;
+  }
+  const packet::Real4 root = seventh_root(magnitude);
+  x_n = sig_sevenths(x, root, n);
+  x_m = sig_sevenths(x, root, m);
 }
 
 /// sat(x) = x clamped to [-1, 1] (eq. 65's boundary-layer switching is sat(s / Delta)).

@@ -98,12 +98,26 @@ Mat4 rotation(double psi);
 /// dJ/dpsi, so that J_dot = r dJ/dpsi.
 Mat4 rotation_derivative(double psi);
 
-/// J(psi) v and J(psi)^T v with the sine and cosine of psi given (no trigonometry).
+/// J(psi) v = (c v0 - s v1, s v0 + c v1, v2, v3) and J(psi)^T v = (c v0 + s v1, -s v0 + c v1,
+/// v2, v3), with the sine and cosine of psi given (no trigonometry). On the four lanes at once:
+/// (c v0, s v0, 1 v2, 1 v3) minus, plus, minus, plus (s v1, c v1, +0, -0) for J, and
+/// (c v0, -s v0, 1 v2, 1 v3) plus (s v1, c v1, -0, -0) for J^T. Each lane is the same two
+/// products and one sum as the scalar formula; 1 v and v -/+ the signed zero are v exactly.
 inline Vec4 rotate(double c, double s, const Vec4& v) {
-  return make_vec4(c * v[0] - s * v[1], s * v[0] + c * v[1], v[2], v[3]);
+  using packet::Real4;
+  const Real4 p = packet::load(v);
+  const Real4 first = Real4{c, s, 1.0, 1.0} * __builtin_shufflevector(p, p, 0, 0, 2, 3);
+  const Real4 second =
+      Real4{s, c, 0.0, -0.0} * __builtin_shufflevector(p, packet::broadcast(0.0), 1, 1, 4, 4);
+  return packet::to_vec4(packet::subtract_add(first, second));
 }
 inline Vec4 rotate_transposed(double c, double s, const Vec4& v) {
-  return make_vec4(c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2], v[3]);
+  using packet::Real4;
+  const Real4 p = packet::load(v);
+  const Real4 first = Real4{c, -s, 1.0, 1.0} * __builtin_shufflevector(p, p, 0, 0, 2, 3);
+  const Real4 second =
+      Real4{s, c, -0.0, -0.0} * __builtin_shufflevector(p, packet::broadcast(0.0), 1, 1, 4, 4);
+  return packet::to_vec4(first + second);
 }
 
 }  // namespace rovsmc
