@@ -55,10 +55,12 @@ namespace {
 
 // First component that is non-finite or beyond the limit, or -1. NaN fails `<`.
 int first_fault(const ClosedLoopState& x, double limit) {
-  // Branch-free count first (vectorizes); the search only runs on a fault.
-  int outside = 0;
-  for (int i = 0; i < kStateSize; ++i) outside += !(std::abs(x.x[i]) < limit) ? 1 : 0;
-  if (outside == 0) return -1;
+  // One packet test per four components first; the search only runs on a fault.
+  static_assert(kStateSize == 33);
+  const packet::Real4 bound = packet::broadcast(limit);
+  packet::Mask4 inside = packet::abs(packet::load(x.x.data())) < bound;
+  for (int i = 4; i < 32; i += 4) inside &= packet::abs(packet::load(x.x.data() + i)) < bound;
+  if (packet::all(inside) && std::abs(x.x[32]) < limit) return -1;
   for (int i = 0; i < kStateSize; ++i) {
     if (!(std::abs(x.x[i]) < limit)) return i;
   }

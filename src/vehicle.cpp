@@ -29,7 +29,9 @@ VehicleModel::VehicleModel(const VehicleParameters& p)
       linear_damping_(p.linear_damping.vec()),
       quadratic_damping_(p.quadratic_damping.vec()),
       m1_(p.mass - p.added_mass.sway),
-      m2_(p.mass - p.added_mass.surge) {}
+      m2_(p.mass - p.added_mass.surge),
+      coriolis_first_(-m1_, m2_, 0.0, m1_),
+      coriolis_second_(0.0, 0.0, 0.0, m2_) {}
 
 Mat4 VehicleModel::coriolis(const Vec4& nu) const {
   const double u = nu[0];

@@ -53,9 +53,9 @@ class ControlLaw {
   /// @param switching_gain K in use (fixed, or the adaptive state)
   /// (Inline: it runs in every RK4 stage, and the paper's three presets each take a body
   /// compiled for their exponents; see evaluate_as.)
-  void evaluate(const Vec4& eta_hat, const Vec4& nu_hat, double cos_psi, double sin_psi,
-                const SignalSample& reference, const Vec4& switching_gain,
-                ControlOutput& out) const {
+  [[gnu::always_inline]] void evaluate(const Vec4& eta_hat, const Vec4& nu_hat, double cos_psi,
+                                       double sin_psi, const SignalSample& reference,
+                                       const Vec4& switching_gain, ControlOutput& out) const {
     switch (form_) {
       case Form::antsmc:
         return evaluate_as<9, 3>(eta_hat, nu_hat, cos_psi, sin_psi, reference, switching_gain, out);

@@ -119,8 +119,8 @@ class OutputFeedbackLaw {
   /// has ControllerOutput's tau, command and sliding_variable (ControllerOutput,
   /// ClosedLoopOutputs).
   template <class State, class Output>
-  void output(const State& state, double cos_psi, double sin_psi, const SignalSample& reference,
-              Output& out) const {
+  [[gnu::always_inline]] void output(const State& state, double cos_psi, double sin_psi,
+                                     const SignalSample& reference, Output& out) const {
     ControlOutput control;
     law_.evaluate(state.eta_hat(), state.nu_hat(), cos_psi, sin_psi, reference,
                   state.switching_gain(), control);

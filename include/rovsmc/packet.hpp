@@ -27,6 +27,13 @@ using Mask4 = std::int64_t __attribute__((vector_size(4 * sizeof(double))));
 /// The bit patterns of a Real4.
 using Bits4 = std::uint64_t __attribute__((vector_size(4 * sizeof(double))));
 
+/// Four consecutive doubles from `p` (any alignment).
+inline Real4 load(const double* p) {
+  Real4 r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+
 inline Real4 load(const Eigen::Matrix<double, 4, 1>& v) {
   Real4 p;
   std::memcpy(&p, v.data(), sizeof p);

@@ -118,10 +118,17 @@ inline double two_to_sevenths(std::uint64_t j) {
 #endif
 }
 
-/// e 9363 by shifts and additions (9363 = 2^13 + 2^10 + 2^7 + 2^4 + 2^1 + 1): a 64-bit
-/// vector multiply is slow (AVX-512's vpmullq: 15 cycles) or missing (AVX2).
+/// e 9363 for e < 2^32. A 64-bit vector multiply is slow (AVX-512's vpmullq: 15 cycles) or
+/// missing (AVX2): with AVX2 the 32 x 32 -> 64-bit vpmuludq, else shifts and additions
+/// (9363 = 2^13 + 2^10 + 2^7 + 2^4 + 2^1 + 1). Exact either way.
 template <class Bits>
 [[gnu::always_inline]] inline Bits times_9363(const Bits& e) {
+#if defined(__AVX2__)
+  if constexpr (std::is_same_v<Bits, packet::Bits4>) {
+    return std::bit_cast<Bits>(
+        _mm256_mul_epu32(std::bit_cast<__m256i>(e), _mm256_set1_epi64x(9363)));
+  }
+#endif
   const Bits e9 = (e << 3) + e;
   return ((e9 << 10) + (e << 7)) + ((e9 << 1) + e);
 }

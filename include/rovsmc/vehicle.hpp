@@ -51,12 +51,21 @@ class VehicleModel {
 
   /// C(nu), eq. (4), skew-symmetric. **Erratum**: entry (2,4) is +M2 u, not the printed -M2 u.
   Mat4 coriolis(const Vec4& nu) const;
-  /// C(nu) nu without forming the matrix, with M1 = m - Y_vdot, M2 = m - X_udot.
+  /// C(nu) nu = (-M1 v r, M2 u r, 0, M1 v u - M2 u v) without forming the matrix, with
+  /// M1 = m - Y_vdot, M2 = m - X_udot. On the four lanes: ((-M1, M2, 0, M1) (v, u, 0, v))
+  /// (r, r, 0, u) minus ((0, 0, 0, M2) (0, 0, 0, u)) (0, 0, 0, v), the scalar formula's
+  /// products in its order in each lane (x - (+0) is x, and 0 0 0 - 0 0 0 is +0).
   Vec4 coriolis_times(const Vec4& nu) const {
-    const double u = nu[0];
-    const double v = nu[1];
-    const double r = nu[3];
-    return make_vec4(-m1_ * v * r, m2_ * u * r, 0.0, m1_ * v * u - m2_ * u * v);
+    using packet::Real4;
+    const Real4 p = packet::load(nu);
+    const Real4 zero = packet::broadcast(0.0);
+    const Real4 first =
+        (packet::load(coriolis_first_) * __builtin_shufflevector(p, zero, 1, 0, 4, 1)) *
+        __builtin_shufflevector(p, zero, 3, 3, 4, 0);
+    const Real4 second =
+        (packet::load(coriolis_second_) * __builtin_shufflevector(p, zero, 4, 4, 4, 0)) *
+        __builtin_shufflevector(p, zero, 4, 4, 4, 1);
+    return packet::to_vec4(first - second);
   }
 
   /// Diagonal of D(nu) = -diag(X_u + X_u|u| |u|, ...), eq. (5). **Erratum**: |u| and the minus
@@ -91,6 +100,8 @@ class VehicleModel {
   Vec4 quadratic_damping_;  // X_u|u|, Y_v|v|, Z_w|w|, N_r|r|
   double m1_;               // M1 = m - Y_vdot
   double m2_;               // M2 = m - X_udot
+  Vec4 coriolis_first_;     // (-M1, M2, 0, M1), see coriolis_times
+  Vec4 coriolis_second_;    // (0, 0, 0, M2)
 };
 
 /// J(psi), eq. (2): body-fixed velocity to earth-fixed rate. Orthogonal, so J^-1 = J^T.
