@@ -36,7 +36,7 @@ inline constexpr const char* kIntegratorNames = "rk4, euler";
 
 /// One explicit Euler step of dx/dt = f(t, x): x += h f(t, x). `rate` receives f(t, x).
 template <class State, class Rhs>
-void euler_step(Rhs&& f, double t, double h, State& x, State& rate) {
+[[gnu::always_inline]] inline void euler_step(Rhs&& f, double t, double h, State& x, State& rate) {
   f(t, x, rate);
   x += h * rate;
 }

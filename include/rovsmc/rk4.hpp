@@ -8,8 +8,8 @@ namespace rovsmc {
 /// One RK4 step of dx/dt = f(t, x). `f(t, x, dx)` writes dx; `State` supports +, scalar *.
 /// Also hands back k1 = f(t, x) so that outputs at the start of the step need no extra call.
 template <class State, class Rhs>
-void rk4_step(Rhs&& f, double t, double h, State& x, State& k1, State& k2, State& k3, State& k4,
-              State& scratch) {
+[[gnu::always_inline]] inline void rk4_step(Rhs&& f, double t, double h, State& x, State& k1,
+                                            State& k2, State& k3, State& k4, State& scratch) {
   const double half = 0.5 * h;
   f(t, x, k1);
   scratch = x + half * k1;

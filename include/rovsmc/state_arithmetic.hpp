@@ -20,18 +20,26 @@ namespace detail {
 /// of 4k doubles with 4-wide packets, where for the closed loop's 33 it takes 2-wide ones; each
 /// element gets the same operations either way.
 template <class Dst, class Src>
-void assign_by_packets(Dst& dst, const Src& src) {
+[[gnu::always_inline]] inline void assign_by_packets(Dst& dst, const Src& src) {
   constexpr int n = Dst::SizeAtCompileTime;
   constexpr int body = n / 4 * 4;
-  dst.template head<body>() = src.template head<body>();
-  if constexpr (body < n) dst.template tail<n - body>() = src.template tail<n - body>();
+  if constexpr (body == n) {
+    dst = src;
+  } else {
+    dst.template head<body>() = src.template head<body>();
+    dst.template tail<n - body>() = src.template tail<n - body>();
+  }
 }
 template <class Dst, class Src>
-void add_by_packets(Dst& dst, const Src& src) {
+[[gnu::always_inline]] inline void add_by_packets(Dst& dst, const Src& src) {
   constexpr int n = Dst::SizeAtCompileTime;
   constexpr int body = n / 4 * 4;
-  dst.template head<body>() += src.template head<body>();
-  if constexpr (body < n) dst.template tail<n - body>() += src.template tail<n - body>();
+  if constexpr (body == n) {
+    dst += src;
+  } else {
+    dst.template head<body>() += src.template head<body>();
+    dst.template tail<n - body>() += src.template tail<n - body>();
+  }
 }
 }  // namespace detail
 
