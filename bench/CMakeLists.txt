@@ -34,3 +34,14 @@ add_custom_target(bench
   DEPENDS rovsmc_benchmarks
   USES_TERMINAL
   COMMENT "Running rovsmc_benchmarks")
+
+# The hand-optimized single-file loop that calibrates the machine (docs/performance.md, "What
+# this machine can do"), and its check against the library. Linking rovsmc gives them its
+# instruction set, FP rules (-ffp-contract=off) and Eigen; the loop itself uses none of its code.
+add_executable(rovsmc_hand_loop calibration/hand_loop.cpp)
+target_link_libraries(rovsmc_hand_loop PRIVATE rovsmc::rovsmc)
+add_executable(rovsmc_hand_loop_check hand_loop_check.cpp)
+target_link_libraries(rovsmc_hand_loop_check PRIVATE rovsmc::rovsmc)
+if(ROVSMC_BUILD_TESTS)
+  add_test(NAME hand_loop_matches_library COMMAND rovsmc_hand_loop_check)
+endif()

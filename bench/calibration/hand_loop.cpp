@@ -6,15 +6,17 @@
 // h = 0.0002 s, 250,000 steps, controller in every stage), not used by the library or tests.
 // No logging, no metrics: the final state only.
 //
-// The arithmetic mirrors the library operation for operation (same roundings and, with GCC's
-// default -ffp-contract=fast, the same FMA contractions), so that the final state can be
-// compared: it was bit-identical to the library's at commit 1e3d303 for all three controllers,
-// and is within 1e-12 relative on positions of later builds, whose inlining moves the FMA
-// contractions. The four DOF are one AVX vector; the 2^(j/7) table uses an AVX-512VL permute,
-// so it builds only with -march on an AVX-512 machine.
+// The arithmetic mirrors the library's as built (-march=x86-64-v3 -ffp-contract=off: no
+// contraction into FMA, except where Eigen's products call FMA themselves, B f and B+ tau), so
+// that the final state can be compared: the library's test hand_loop_matches_library
+// (bench/hand_loop_check.cpp) checks it within a stated tolerance. The four DOF are one AVX
+// vector; AVX2 is enough (the 2^(j/7) table takes AVX-512VL's vpermi2pd where it exists, two
+// AVX2 vpermps otherwise).
 //
-// Build: g++ -std=gnu++20 -O3 -march=native -I/usr/include/eigen3 hand_loop.cpp -o hand_loop
-// Run:   ./hand_loop [antsmc|ntsmc|smc] [repeats]   (final state, ns per RK4 step, median/min)
+// Build: cmake --preset release -DROVSMC_BUILD_BENCHMARKS=ON && cmake --build --preset release
+//        --target rovsmc_hand_loop   (or by hand: g++ -std=gnu++20 -O3 -march=x86-64-v3
+//        -ffp-contract=off -I/usr/include/eigen3 hand_loop.cpp -o hand_loop)
+// Run:   rovsmc_hand_loop [antsmc|ntsmc|smc] [repeats]   (final state, ns per RK4 step, median/min)
 //
 // Compile-time switches:
 //   -DREF_TRIG=0  std::sin + std::cos of psi in every stage (default 1: one glibc sincos)
@@ -159,7 +161,16 @@ INLINE v4d seventh_root_of_normal4(v4d x) {
   const __m256d lo =
       _mm256_setr_pd(1.0, 1.1040895136738123, 1.2190136542044754, 1.3459001926323562);
   const __m256d hi = _mm256_setr_pd(1.4859942891369484, 1.640670712015276, 1.8114473285278134, 0.0);
-  const v4d table = _mm256_permutex2var_pd(lo, (__m256i)j, hi);  // 2^(j/7), AVX-512VL
+#if defined(__AVX512VL__)
+  const v4d table = _mm256_permutex2var_pd(lo, (__m256i)j, hi);  // 2^(j/7)
+#else
+  // AVX2: each half as eight floats (double j is floats 2j, 2j + 1), bit 2 of j picks the half.
+  const v4l j2 = j + j;
+  const __m256i index = (__m256i)((j2 + (j2 << 32)) + (1ll << 32));
+  const __m256 low = _mm256_permutevar8x32_ps((__m256)lo, index);
+  const __m256 high = _mm256_permutevar8x32_ps((__m256)hi, index);
+  const v4d table = _mm256_blendv_pd((__m256d)low, (__m256d)high, (__m256d)(j << 61));
+#endif
   const v4d r = m_root * table;
   const v4d r2 = r * r;
   const v4d ratio = (r2 * r2) * (r2 * (r * (1.0 / y)));
@@ -310,7 +321,9 @@ INLINE void sincos4(v4d x, v4d& sn, v4d& cs) {
   const v4d cr =
       poly(1.0, -1.0 / 2, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600,
            -1.0 / 87178291200, 1.0 / 20922789888000, -1.0 / 6402373705728000);
-  const v4l qi = (v4l)_mm256_cvtpd_epi64(q);  // AVX-512DQ
+  // q is a whole number, |q| < 2^51: adding 1.5 2^52 puts it in the low mantissa bits (AVX2
+  // has no vcvtpd2qq).
+  const v4l qi = std::bit_cast<v4l>(q + 6755399441055744.0) - 0x4338000000000000ll;
   const v4l swap = (qi & 1) != 0;
   const v4l neg_s = (qi & 2) != 0;        // sin negated in quadrants 2, 3
   const v4l neg_c = ((qi + 1) & 2) != 0;  // cos negated in quadrants 1, 2
@@ -353,29 +366,28 @@ INLINE void time_signals(const Params& p, double t, Signals& s) {
   s.dist = splat(d);
 }
 
-// J(psi) v: (c v0 - s v1, s v0 + c v1, v2, v3) as GCC contracts the project's scalar code:
-// lane 0 fma(c, v0, -(s v1)), lane 1 fma(s, v0, c v1).
+// J(psi) v: (c v0 - s v1, s v0 + c v1, v2, v3), two products and a sum per lane, unfused.
 INLINE v4d rotate(double c, double s, v4d v) {
   const v4d a = v4d{c, s, 1.0, 1.0};
-  const v4d b = v4d{-s, c, 0.0, 0.0};
+  const v4d b = v4d{s, c, 0.0, -0.0};
   const v4d u = __builtin_shufflevector(v, v, 0, 0, 2, 3);
   const v4d w = __builtin_shufflevector(v, v4d{}, 1, 1, 4, 4);
-  return _mm256_fmadd_pd(a, u, b * w);
+  return _mm256_addsub_pd(a * u, b * w);
 }
 // J^T(psi) v: (c v0 + s v1, -s v0 + c v1, v2, v3)
 INLINE v4d rotate_t(double c, double s, v4d v) {
   const v4d a = v4d{c, -s, 1.0, 1.0};
-  const v4d b = v4d{s, c, 0.0, 0.0};
+  const v4d b = v4d{s, c, -0.0, -0.0};
   const v4d u = __builtin_shufflevector(v, v, 0, 0, 2, 3);
   const v4d w = __builtin_shufflevector(v, v4d{}, 1, 1, 4, 4);
-  return _mm256_fmadd_pd(a, u, b * w);
+  return a * u + b * w;
 }
 
 // C(nu) nu + D(nu) nu + g
 INLINE v4d bias(const Vehicle& m, v4d nu) {
   const double u = nu[0], v = nu[1], r = nu[3];
   const double m1v = m.m1 * v, m2u = m.m2 * u;
-  const v4d cor = v4d{-m.m1 * v * r, m2u * r, 0.0, std::fma(m1v, u, -(m2u * v))};
+  const v4d cor = v4d{-m.m1 * v * r, m2u * r, 0.0, m1v * u - m2u * v};
   const v4d d = -(m.lin + m.quad * vabs(nu));
   return (cor + d * nu) + m.g;
 }
@@ -557,20 +569,9 @@ State initial_state(const Params& p) {
   return x;
 }
 
-// out = x + a k, rounded as the project's Eigen code rounds it: with -march=native (AVX-512)
-// Eigen evaluates the 33-vector as four 8-wide packets, whose intrinsics GCC does not contract
-// (a multiply, then an add), and one scalar tail, component 32 (K.psi), which GCC fuses.
+// out = x + a k, a product and a sum per component (the library: -ffp-contract=off).
 INLINE void combine(const State& x, double a, const State& k, State& out) {
-#if REF_COMBINE_UNFUSED
-  for (int i = 0; i < NV; ++i) {
-    v4d prod = a * k.v[i];
-    asm("" : "+x"(prod));  // keeps the multiply and the add apart (no FMA)
-    out.v[i] = x.v[i] + prod;
-  }
-  out.v[K][3] = std::fma(a, k.v[K][3], x.v[K][3]);
-#else
   for (int i = 0; i < NV; ++i) out.v[i] = x.v[i] + a * k.v[i];
-#endif
 }
 
 // The whole run: n steps of RK4 from t = 0; time signals shared between stages at the same t
@@ -678,28 +679,28 @@ __attribute__((noinline)) State run2(const Params& p, long n) {
       // stage 1
       rhs_cs<Mode>(p, T.start, x, c, s, k, [&](double rate) {
         r1 = rate;
-        sincos_psi(std::fma(half, rate, psi), c2, s2);
+        sincos_psi(psi + half * rate, c2, s2);
       });
       for (int i = 0; i < NV; ++i) acc.v[i] = k.v[i];
       combine(x, half, k, sc);
       // stage 2
       rhs_cs<Mode>(p, T.mid, sc, c2, s2, k, [&](double rate) {
         r2 = rate;
-        sincos_psi(std::fma(half, rate, psi), c3, s3);
+        sincos_psi(psi + half * rate, c3, s3);
       });
       for (int i = 0; i < NV; ++i) acc.v[i] = acc.v[i] + 2.0 * k.v[i];
       combine(x, half, k, sc);
       // stage 3
       rhs_cs<Mode>(p, T.mid, sc, c3, s3, k, [&](double rate) {
         r3 = rate;
-        sincos_psi(std::fma(h, rate, psi), c4, s4);
+        sincos_psi(psi + h * rate, c4, s4);
       });
       for (int i = 0; i < NV; ++i) acc.v[i] = acc.v[i] + 2.0 * k.v[i];
       combine(x, h, k, sc);
       // stage 4; the next step's psi is x + h/6 (((r1 + 2 r2) + 2 r3) + r4)
       rhs_cs<Mode>(p, T.end, sc, c4, s4, k, [&](double rate) {
         const double sum = ((r1 + 2.0 * r2) + 2.0 * r3) + rate;
-        sincos_psi(std::fma(sixth, sum, psi), c, s);
+        sincos_psi(psi + sixth * sum, c, s);
       });
       for (int i = 0; i < NV; ++i) acc.v[i] = acc.v[i] + k.v[i];
       State xn;
