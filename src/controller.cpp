@@ -132,6 +132,14 @@ const ControllerKernelParameters& validated(const ControllerKernelParameters& p)
   validate(p);
   return p;
 }
+
+// The law's output, once per update, out of line: inlined, its four preset bodies would share
+// update() with the sub-step loop, which then runs with fewer free registers.
+[[gnu::noinline]] void output_of(const OutputFeedbackLaw& law, const ControllerState& state,
+                                 const PositionMeasurement& y, const SignalSample& reference,
+                                 ControllerOutput& out) {
+  law.output(state, y.cos_psi, y.sin_psi, reference, out);
+}
 }  // namespace
 
 OutputFeedbackController::OutputFeedbackController(const ControllerKernelParameters& p)
@@ -173,7 +181,7 @@ const ControllerKernelResult& OutputFeedbackController::update(
     }
   }
   // 2. Output at t_k from the updated estimate, the measured heading and r_k.
-  law_.output(state_, y.cos_psi, y.sin_psi, reference, held_);
+  output_of(law_, state_, y, reference, held_);
   ++updates_;
 
   result_.time = t;
