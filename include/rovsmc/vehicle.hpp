@@ -51,12 +51,21 @@ class VehicleModel {
 
   /// C(nu), eq. (4), skew-symmetric. **Erratum**: entry (2,4) is +M2 u, not the printed -M2 u.
   Mat4 coriolis(const Vec4& nu) const;
-  /// C(nu) nu without forming the matrix, with M1 = m - Y_vdot, M2 = m - X_udot.
+  /// C(nu) nu = (-M1 v r, M2 u r, 0, M1 v u - M2 u v) without forming the matrix, with
+  /// M1 = m - Y_vdot, M2 = m - X_udot. On the four lanes: ((-M1, M2, 0, M1) (v, u, 0, v))
+  /// (r, r, 0, u) minus ((0, 0, 0, M2) (0, 0, 0, u)) (0, 0, 0, v), the scalar formula's
+  /// products in its order in each lane (x - (+0) is x, and 0 0 0 - 0 0 0 is +0).
   Vec4 coriolis_times(const Vec4& nu) const {
-    const double u = nu[0];
-    const double v = nu[1];
-    const double r = nu[3];
-    return make_vec4(-m1_ * v * r, m2_ * u * r, 0.0, m1_ * v * u - m2_ * u * v);
+    using packet::Real4;
+    const Real4 p = packet::load(nu);
+    const Real4 zero = packet::broadcast(0.0);
+    const Real4 first =
+        (packet::load(coriolis_first_) * __builtin_shufflevector(p, zero, 1, 0, 4, 1)) *
+        __builtin_shufflevector(p, zero, 3, 3, 4, 0);
+    const Real4 second =
+        (packet::load(coriolis_second_) * __builtin_shufflevector(p, zero, 4, 4, 4, 0)) *
+        __builtin_shufflevector(p, zero, 4, 4, 4, 1);
+    return packet::to_vec4(first - second);
   }
 
   /// Diagonal of D(nu) = -diag(X_u + X_u|u| |u|, ...), eq. (5). **Erratum**: |u| and the minus
@@ -91,6 +100,8 @@ class VehicleModel {
   Vec4 quadratic_damping_;  // X_u|u|, Y_v|v|, Z_w|w|, N_r|r|
   double m1_;               // M1 = m - Y_vdot
   double m2_;               // M2 = m - X_udot
+  Vec4 coriolis_first_;     // (-M1, M2, 0, M1), see coriolis_times
+  Vec4 coriolis_second_;    // (0, 0, 0, M2)
 };
 
 /// J(psi), eq. (2): body-fixed velocity to earth-fixed rate. Orthogonal, so J^-1 = J^T.
@@ -98,12 +109,26 @@ Mat4 rotation(double psi);
 /// dJ/dpsi, so that J_dot = r dJ/dpsi.
 Mat4 rotation_derivative(double psi);
 
-/// J(psi) v and J(psi)^T v with the sine and cosine of psi given (no trigonometry).
+/// J(psi) v = (c v0 - s v1, s v0 + c v1, v2, v3) and J(psi)^T v = (c v0 + s v1, -s v0 + c v1,
+/// v2, v3), with the sine and cosine of psi given (no trigonometry). On the four lanes at once:
+/// (c v0, s v0, 1 v2, 1 v3) minus, plus, minus, plus (s v1, c v1, +0, -0) for J, and
+/// (c v0, -s v0, 1 v2, 1 v3) plus (s v1, c v1, -0, -0) for J^T. Each lane is the same two
+/// products and one sum as the scalar formula; 1 v and v -/+ the signed zero are v exactly.
 inline Vec4 rotate(double c, double s, const Vec4& v) {
-  return make_vec4(c * v[0] - s * v[1], s * v[0] + c * v[1], v[2], v[3]);
+  using packet::Real4;
+  const Real4 p = packet::load(v);
+  const Real4 first = Real4{c, s, 1.0, 1.0} * __builtin_shufflevector(p, p, 0, 0, 2, 3);
+  const Real4 second =
+      Real4{s, c, 0.0, -0.0} * __builtin_shufflevector(p, packet::broadcast(0.0), 1, 1, 4, 4);
+  return packet::to_vec4(packet::subtract_add(first, second));
 }
 inline Vec4 rotate_transposed(double c, double s, const Vec4& v) {
-  return make_vec4(c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2], v[3]);
+  using packet::Real4;
+  const Real4 p = packet::load(v);
+  const Real4 first = Real4{c, -s, 1.0, 1.0} * __builtin_shufflevector(p, p, 0, 0, 2, 3);
+  const Real4 second =
+      Real4{s, c, -0.0, -0.0} * __builtin_shufflevector(p, packet::broadcast(0.0), 1, 1, 4, 4);
+  return packet::to_vec4(first + second);
 }
 
 }  // namespace rovsmc
