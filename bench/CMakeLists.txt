@@ -40,8 +40,4 @@ add_custom_target(bench
 # instruction set, FP rules (-ffp-contract=off) and Eigen; the loop itself uses none of its code.
 add_executable(rovsmc_hand_loop calibration/hand_loop.cpp)
 target_link_libraries(rovsmc_hand_loop PRIVATE rovsmc::rovsmc)
-add_executable(rovsmc_hand_loop_check hand_loop_check.cpp)
-target_link_libraries(rovsmc_hand_loop_check PRIVATE rovsmc::rovsmc)
-if(ROVSMC_BUILD_TESTS)
-  add_test(NAME hand_loop_matches_library COMMAND rovsmc_hand_loop_check)
-endif()
+# Its check against the library is a test, built with the tests (tests/CMakeLists.txt).

@@ -98,6 +98,13 @@ if(ROVSMC_BUILD_APPS)
   gtest_discover_tests(rovsmc_study_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS study)
 endif()
 
+# bench/calibration/hand_loop.cpp, the single-file loop that calibrates a machine
+# (docs/performance.md), against the library within 1e-10: built and run on every CPU, so the
+# calibration program measures the library's work wherever it is used.
+add_executable(rovsmc_hand_loop_check ${PROJECT_SOURCE_DIR}/bench/hand_loop_check.cpp)
+target_link_libraries(rovsmc_hand_loop_check PRIVATE rovsmc::rovsmc)
+add_test(NAME hand_loop_matches_library COMMAND rovsmc_hand_loop_check)
+
 # find_package(rovsmc) from another project, against a staged install of this build.
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND}
