@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "rovsmc/fast_power.hpp"
 #include "rovsmc/packet.hpp"
 #include "rovsmc/types.hpp"
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "rovsmc/fast_power.hpp"
 #include "rovsmc/types.hpp"
 
 namespace rovsmc {

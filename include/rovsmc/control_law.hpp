@@ -16,6 +16,7 @@
 #include <limits>
 
 #include "rovsmc/adaptive_gain.hpp"
+#include "rovsmc/fast_power.hpp"
 #include "rovsmc/signals.hpp"
 #include "rovsmc/types.hpp"
 #include "rovsmc/vehicle.hpp"
