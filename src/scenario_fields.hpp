@@ -78,6 +78,17 @@ inline constexpr Field kGainLeakage{"leakage", "", kPositive, "eps, leakage (ada
 inline constexpr Field kGainInitial{"initial", "", kNonNegative, "k(0); a fixed gain's value"};
 inline constexpr Field kGainValue{"value", "", kNonNegative, "a fixed gain's value"};
 
+/// The keys of an adaptive gain's map, in the order they are written: one list for the
+/// writer, the key table and the study's key lookup (`value`, an alias of `initial` for a
+/// fixed gain, is only read).
+template <class A>
+void adaptive_gain_fields(A& a, const GainLaw& g) {
+  a.flag(kGainAdaptive, g.adaptive);
+  a.per_dof(kGainRate, g.rate);
+  a.per_dof(kGainLeakage, g.leakage);
+  a.per_dof(kGainInitial, g.initial);
+}
+
 /// `S` is `T` or `const T`: one list serves the archives that write and those that look.
 template <class S, class T>
 concept either = std::same_as<std::remove_const_t<S>, T>;

@@ -48,10 +48,7 @@ class FieldWriter {
   void gain(const Field& f, const GainLaw& g) {
     if (!g.adaptive) return per_dof(f, g.initial);
     key(f.key) << YAML::Flow << YAML::BeginMap;
-    flag(kGainAdaptive, true);
-    per_dof(kGainRate, g.rate);
-    per_dof(kGainLeakage, g.leakage);
-    per_dof(kGainInitial, g.initial);
+    adaptive_gain_fields(*this, g);
     out_ << YAML::EndMap;
   }
   template <class Visit>
@@ -123,10 +120,7 @@ class KeyTable {
   void gain(const Field& f, const GainLaw& g) {
     row(f, gain_text(g), range(f) + ", per DOF (fixed), or a map of the keys below");
     KeyTable sub(out_, join(prefix_, f.key), from_preset_);
-    sub.flag(kGainAdaptive, g.adaptive);
-    sub.per_dof(kGainRate, g.rate);
-    sub.per_dof(kGainLeakage, g.leakage);
-    sub.per_dof(kGainInitial, g.initial);
+    adaptive_gain_fields(sub, g);
     sub.per_dof(kGainValue, g.initial);
   }
   template <class Visit>

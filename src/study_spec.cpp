@@ -71,12 +71,7 @@ class KeyFinder {
   void choice(const Field& f, Integrator) { leaf(f.key, {}); }
   void gain(const Field& f, const GainLaw& g) {
     if (!g.adaptive) return per_dof(f, g.initial);  // a fixed gain is written as its value
-    level(f.key, [&](KeyFinder& a) {
-      a.flag(kGainAdaptive, g.adaptive);
-      a.per_dof(kGainRate, g.rate);
-      a.per_dof(kGainLeakage, g.leakage);
-      a.per_dof(kGainInitial, g.initial);
-    });
+    level(f.key, [&](KeyFinder& a) { adaptive_gain_fields(a, g); });
   }
   template <class Visit>
   void section(std::string_view key, Visit&& visit) {
