@@ -24,11 +24,11 @@ ControlLaw::ControlLaw(const VehicleModel& nominal_model, const ControlLawParame
   boundary_layer_ = (p.boundary_layer.array() > 0.0).any();
   // The presets of Table II (and any law with their exponents) run a body compiled for them.
   if (uniform_alpha_sevenths_ == 9 && !power_gain_zero_ && uniform_phi_sevenths_ == 3) {
-    form_ = Form::antsmc;
+    form_ = LawForm::antsmc;
   } else if (uniform_alpha_sevenths_ == 9 && power_gain_zero_) {
-    form_ = Form::ntsmc;
+    form_ = LawForm::ntsmc;
   } else if (linear_surface_ && power_gain_zero_) {
-    form_ = Form::smc;
+    form_ = LawForm::smc;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "rovsmc/rk4.hpp"
 #include "rovsmc/sampled_controller.hpp"
@@ -49,6 +50,25 @@ void StageTimeSignals::at_step(std::int64_t k, TimeSignals& start, TimeSignals& 
   stage(rotations_[j], start);
   stage(rotations_[j + 1], middle);
   stage(rotations_[j + 2], end);
+}
+
+void StageTimeSignals::advance_to(std::int64_t k) {
+  const auto offset = static_cast<std::size_t>(static_cast<std::uint64_t>(k) % kAnchorEvery);
+  if (k == step_ + 1 && offset != 0) [[likely]] {
+    // The same anchor as step k - 1, whose end is rotations_[2 offset] from it: this start.
+    signals_[0] = signals_[2];
+    stage(rotations_[2 * offset + 1], signals_[1]);
+    stage(rotations_[2 * offset + 2], signals_[2]);
+  } else {
+    at_step(k, signals_[0], signals_[1], signals_[2]);
+  }
+  step_ = k;
+  // RK4's stage times (rk4_step: t, t + h/2, t + h), the open-loop controller's clock.
+  const double t = grid_.time(k);
+  const double h = grid_.step();
+  signals_[0].time = t;
+  signals_[1].time = t + 0.5 * h;
+  signals_[2].time = t + h;
 }
 
 namespace {
@@ -100,16 +120,19 @@ class Measurement {
   PositionMeasurement held_;
 };
 
-// The paper's: the controller is part of the ODE, evaluated in every RK4 stage.
+// The paper's: the controller is part of the ODE, evaluated in every RK4 stage. With a
+// Known<...> Config (compiled_configuration.hpp) the loop satisfies and the ideal sensor, the
+// right-hand side's body compiled for it.
+template <class Config>
 class ContinuousController {
  public:
   ContinuousController(const ClosedLoop& loop, const Measurement& measurement)
       : loop_(loop), measurement_(measurement) {}
   void sample(std::int64_t, double, ClosedLoopState&) {}
-  void rhs(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
-           ClosedLoopOutputs& out) const {
-    if (measurement_.ideal()) {
-      loop_.derivative_inline(signals, x, dx, out);
+  [[gnu::always_inline]] void rhs(const TimeSignals& signals, const ClosedLoopState& x,
+                                  ClosedLoopState& dx, ClosedLoopOutputs& out) const {
+    if (Config::kKnown || measurement_.ideal()) {
+      loop_.derivative_inline<Config>(signals, x, dx, out);
     } else {
       loop_.derivative(signals, x, measurement_.held(), dx, out);
     }
@@ -183,51 +206,59 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
   SimulationResult result;
   MetricsAccumulator metrics(loop.thrusters(), settings.settling_time, settings.convergence_band,
                              settings.observer_convergence_band, settings.allocation_metrics);
-  ClosedLoopState x = loop.initial_state(initial);
+  // The state at t_k and at t_k+1, alternating: the step writes the new state into the other
+  // buffer, so the one at t_k stays for the metrics and the log without a copy.
+  std::array<ClosedLoopState, 2> states;
+  states[0] = loop.initial_state(initial);
+  ClosedLoopState* x_k = &states[0];
+  ClosedLoopState* x_next = &states[1];
   ClosedLoopState k1, k2, k3, k4, scratch;
   ClosedLoopOutputs outputs;        // at the start of the current step (stage 1)
   ClosedLoopOutputs stage_outputs;  // stages 2-4, discarded
   // The time signals at the step's three stage times; stages 2 and 3 share t + h/2.
   StageTimeSignals stage_signals(loop, h);
-  std::array<TimeSignals, 3> signals;
   int stage = 0;  // RK4 stage 0..3 of the current step
-  const auto rhs = [&](double t_stage, const ClosedLoopState& state, ClosedLoopState& rate) {
-    TimeSignals& stage_signals_now = signals[StageTimeSignals::kSignalsOfStage[stage]];
-    stage_signals_now.time = t_stage;  // the open-loop controller's clock
-    controller.rhs(stage_signals_now, state, rate, stage == 0 ? outputs : stage_outputs);
+  // (Inlined once, in rk4_step's loop over the stages: no call, no prologue per stage.)
+  const auto rhs = [&](double, const ClosedLoopState& state, ClosedLoopState& rate)
+      __attribute__((always_inline)) {
+    controller.rhs(stage_signals.of_stage(stage), state, rate,
+                   stage == 0 ? outputs : stage_outputs);
     ++stage;
   };
 
   for (std::int64_t k = 0; k < n; ++k) {
     const double t = grid.time(k);
+    ClosedLoopState& x = *x_k;
     measurement.step(k, x);
     controller.sample(k, t, x);
-    const ClosedLoopState x_k = x;
-    stage_signals.at_step(k, signals[0], signals[1], signals[2]);
+    stage_signals.advance_to(k);
     stage = 0;
-    rk4_step(rhs, t, h, x, k1, k2, k3, k4, scratch);
-    metrics.add(t, x_k, outputs, h);
+    rk4_step(rhs, t, h, x, *x_next, k1, k2, k3, k4, scratch);
+    metrics.add(t, x, outputs, h);
     if (sink != nullptr && k % log_every == 0) {
-      sink->write({t, &x_k, &outputs, measurement.logged()});
+      sink->write({t, &x, &outputs, measurement.logged()});
     }
 
-    if (const int bad = first_fault(x, settings.divergence_limit); bad >= 0) {
+    const ClosedLoopState& next = *x_next;
+    if (const int bad = first_fault(next, settings.divergence_limit); bad >= 0) {
       result.ok = false;
-      result.fault = {grid.time(k + 1), bad, x.x[bad]};
-      result.final_state = x;
+      result.fault = {grid.time(k + 1), bad, next.x[bad]};
+      result.final_state = next;
       result.final_time = result.fault.time;
-      result.metrics = metrics.finish(x_k, t);
+      result.metrics = metrics.finish(x, t);
       return result;
     }
     if (sink != nullptr && (k + 1) % kStopPollSteps == 0 && sink->stop_requested()) {
       result.ok = false;
       result.interrupted = true;
-      result.final_state = x;
+      result.final_state = next;
       result.final_time = grid.time(k + 1);
-      result.metrics = metrics.finish(x_k, t);
+      result.metrics = metrics.finish(x, t);
       return result;
     }
+    std::swap(x_k, x_next);
   }
+  ClosedLoopState& x = *x_k;
 
   // The last instant: outputs at the final state, logged and counted (no step follows it).
   const double t_end = grid.time(n);
@@ -246,17 +277,53 @@ SimulationResult run(const ClosedLoop& loop, Measurement& measurement, Controlle
   return result;
 }
 
-}  // namespace
+template <class Config>
+SimulationResult run_continuous(const ClosedLoop& loop, Measurement& measurement,
+                                const InitialConditions& initial,
+                                const SimulationSettings& settings, LogSink* sink) {
+  ContinuousController<Config> controller(loop, measurement);
+  return run(loop, measurement, controller, initial, settings, sink);
+}
+
+// The paper's three presets on its five thrusters (Table II; the observer's gamma2 adapts with
+// the ASMO of ANTSMC only), each with its body compiled (compiled_configuration.hpp).
+using PaperAntsmc = Known<LawForm::antsmc, 5, true, true>;
+using PaperNtsmc = Known<LawForm::ntsmc, 5, false, false>;
+using PaperSmc = Known<LawForm::smc, 5, false, false>;
 
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
-                          const SimulationSettings& settings, LogSink* sink) {
+                          const SimulationSettings& settings, LogSink* sink, bool compiled) {
   Measurement measurement(loop, settings.step);
   if (loop.parameters().sampling.sampled()) {
     ZeroOrderHoldKernel controller(loop, measurement, initial, settings.step);
     return run(loop, measurement, controller, initial, settings, sink);
   }
-  ContinuousController controller(loop, measurement);
-  return run(loop, measurement, controller, initial, settings, sink);
+  if (compiled && measurement.ideal()) {
+    if (loop.satisfies<PaperAntsmc>()) {
+      return run_continuous<PaperAntsmc>(loop, measurement, initial, settings, sink);
+    }
+    if (loop.satisfies<PaperNtsmc>()) {
+      return run_continuous<PaperNtsmc>(loop, measurement, initial, settings, sink);
+    }
+    if (loop.satisfies<PaperSmc>()) {
+      return run_continuous<PaperSmc>(loop, measurement, initial, settings, sink);
+    }
+  }
+  return run_continuous<RunTime>(loop, measurement, initial, settings, sink);
 }
+
+}  // namespace
+
+SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
+                          const SimulationSettings& settings, LogSink* sink) {
+  return simulate(loop, initial, settings, sink, true);
+}
+
+namespace detail {
+SimulationResult simulate_run_time_body(const ClosedLoop& loop, const InitialConditions& initial,
+                                        const SimulationSettings& settings, LogSink* sink) {
+  return simulate(loop, initial, settings, sink, false);
+}
+}  // namespace detail
 
 }  // namespace rovsmc

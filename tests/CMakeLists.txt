@@ -23,6 +23,7 @@ add_executable(rovsmc_unit_tests
   test_sensor_loop.cpp
   test_realtime.cpp
   test_performance_equivalence.cpp
+  test_compiled_configuration.cpp
   test_study.cpp
   test_sampled_controller.cpp
   test_c_api.cpp

@@ -8,7 +8,8 @@
 namespace rovsmc::test {
 
 inline bool same(const auto& a, const auto& b) {
-  for (int i = 0; i < a.size(); ++i) {
+  if (a.size() != b.size()) return false;
+  for (decltype(a.size()) i = 0; i < a.size(); ++i) {
     if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
   }
   return true;

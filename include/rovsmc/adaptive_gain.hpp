@@ -24,10 +24,16 @@ struct GainLaw {
     return {true, initial, rate, leakage};
   }
 
-  /// d/dt of the gain, given its current value and the signal s that drives it.
+  /// d/dt of the gain, given its current value and the signal s that drives it. `Adaptive`:
+  /// -1 reads `adaptive`; 0 or 1 states it at compile time (compiled_configuration.hpp).
+  template <int Adaptive = -1>
   Vec4 derivative(const Vec4& gain, const Vec4& s) const {
-    if (!adaptive) return Vec4::Zero();
-    return rate.cwiseProduct(s.cwiseAbs() - leakage.cwiseProduct(gain));
+    if constexpr (Adaptive == 0) {
+      return Vec4::Zero();
+    } else {
+      if (Adaptive < 0 && !adaptive) return Vec4::Zero();
+      return rate.cwiseProduct(s.cwiseAbs() - leakage.cwiseProduct(gain));
+    }
   }
 };
 

@@ -16,6 +16,7 @@
 #include <optional>
 #include <utility>
 
+#include "rovsmc/compiled_configuration.hpp"
 #include "rovsmc/control_law.hpp"
 #include "rovsmc/integrator.hpp"
 #include "rovsmc/observer.hpp"
@@ -195,10 +196,29 @@ class ClosedLoop {
   void derivative(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
                   ClosedLoopOutputs& outputs) const;
   /// The same function, defined in this header so that a loop inlines it (simulate() does:
-  /// no call, prologue and register spills four times per RK4 step).
+  /// no call, prologue and register spills four times per RK4 step). With a Known<...>
+  /// `Config` (compiled_configuration.hpp) that satisfies() holds for, the body compiled for
+  /// it: the same numbers, bit for bit.
+  template <class Config = RunTime>
   [[gnu::always_inline]] void derivative_inline(const TimeSignals& signals,
                                                 const ClosedLoopState& x, ClosedLoopState& dx,
                                                 ClosedLoopOutputs& outputs) const;
+  /// Whether `Config`'s facts hold for this loop: always for RunTime; for Known<...>, its law
+  /// form, thruster count and adaptive gains, closed loop, clamp(B+ tau) allocation and no
+  /// boundary layer.
+  template <class Config>
+  bool satisfies() const {
+    if constexpr (!Config::kKnown) {
+      return true;
+    } else {
+      const ControllerParameters& c = parameters_.controller;
+      return !c.open_loop.enabled && control_law().form() == Config::kForm &&
+             !control_law().has_boundary_layer() && thrusters_.count() == Config::kThrusters &&
+             thrusters_.allocator().parameters().method == AllocationMethod::pseudoinverse &&
+             c.law.gain.adaptive == (Config::kAdaptiveGain == 1) &&
+             c.observer.gamma2.adaptive == (Config::kAdaptiveGamma2 == 1);
+    }
+  }
   /// The same with the position the controller sees given: `measured` instead of the true
   /// eta (the sensor hook; the overloads above pass the true eta exactly). The plant keeps
   /// the true heading; the observer and the law use the measured one.
@@ -220,10 +240,12 @@ class ClosedLoop {
   OutputFeedbackLaw controller_;
   SineSignal reference_;
   SineSignal disturbance_;
+  template <class Config = RunTime>
   [[gnu::always_inline]] void derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                          double cos_psi, double sin_psi,
                                          const PositionMeasurement& measured, ClosedLoopState& dx,
                                          ClosedLoopOutputs& outputs) const;
+  template <class Config = RunTime>
   [[gnu::always_inline]] void plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                                double cos_psi, double sin_psi,
                                                const ThrustVector& command,
@@ -232,44 +254,48 @@ class ClosedLoop {
 
 // The bodies every right-hand side runs, inlined into each overload (closed_loop.cpp) and, through
 // derivative_inline, into the simulation loop.
+template <class Config>
 inline void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                          double c, double s, const ThrustVector& command,
                                          ClosedLoopState& dx) const {
   // Body frame, with the earth-fixed disturbance rotated in by the true heading.
   const Vec4 nu = x.nu();
-  const Vec4 thrust_force = thrusters_.body_force(x.thrust());
+  const Vec4 thrust_force = thrusters_.body_force<Config::kThrusters>(x.thrust());
   const Vec4 disturbance = rotate_transposed(c, s, signals.disturbance);
   dx.eta() = rotate(c, s, nu);
   dx.nu() = plant_.acceleration(nu, thrust_force + disturbance);
-  thrusters_.lag_derivative(x.thrust(), command, dx.thrust());
+  thrusters_.lag_derivative<Config::kThrusters>(x.thrust(), command, dx.thrust());
 }
 
+template <class Config>
 inline void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x, double c,
                                    double s, const PositionMeasurement& measured,
                                    ClosedLoopState& dx, ClosedLoopOutputs& out) const {
   // Controller: eta_hat, nu_hat, the measured heading and the reference give tau, s and f_cmd,
   // read from x and written to `out` in place.
-  // The law's C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0 serves the observer too.
-  Vec4 bias_forces;
-  controller_.output(signals.time, x, measured.cos_psi, measured.sin_psi, signals.reference, out,
-                     &bias_forces);
+  // The law's C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0 and J(psi) nu_hat serve the observer
+  // too (the same heading: the measured one).
+  ObserverTerms terms;
+  controller_.output<Config>(signals.time, x, measured.cos_psi, measured.sin_psi, signals.reference,
+                             out, &terms);
   out.reference = signals.reference.value;
 
   // Plant, driven by the command just computed.
-  plant_derivative(signals, x, c, s, out.command, dx);
+  plant_derivative<Config>(signals, x, c, s, out.command, dx);
 
   // Observer (driven by the measured position and the force it believes is applied) and K.
-  ControllerInputs inputs = controller_.inputs(measured, out.command, out.sliding_variable);
-  inputs.bias_forces = &bias_forces;
-  controller_.derivative(x, inputs, dx);
+  ControllerInputs inputs = controller_.inputs<Config>(measured, out.command, out.sliding_variable);
+  inputs.observer_terms = &terms;
+  controller_.derivative<Config>(x, inputs, dx);
 }
 
+template <class Config>
 inline void ClosedLoop::derivative_inline(const TimeSignals& signals, const ClosedLoopState& x,
                                           ClosedLoopState& dx, ClosedLoopOutputs& out) const {
   // The paper: the observer and the controller see the true position, exactly, so the
   // measured heading's cosine and sine are the plant's.
   const CosSin j = heading_cos_sin(x.eta()[3]);
-  derivative(signals, x, j.cos, j.sin, PositionMeasurement{x.eta(), j.cos, j.sin}, dx, out);
+  derivative<Config>(signals, x, j.cos, j.sin, PositionMeasurement{x.eta(), j.cos, j.sin}, dx, out);
 }
 
 }  // namespace rovsmc

@@ -16,6 +16,7 @@
 #include <limits>
 
 #include "rovsmc/adaptive_gain.hpp"
+#include "rovsmc/compiled_configuration.hpp"
 #include "rovsmc/fast_power.hpp"
 #include "rovsmc/signals.hpp"
 #include "rovsmc/types.hpp"
@@ -42,6 +43,9 @@ struct ControlOutput {
   /// C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0, the part of tau1 that the observer's
   /// right-hand side at the same nu_hat needs too (VehicleModel::bias_forces) [N, N m].
   Vec4 bias_forces = Vec4::Zero();
+  /// J(psi) nu_hat, the part of e2 that the observer's right-hand side at the same nu_hat and
+  /// heading needs too [m/s, rad/s].
+  Vec4 earth_velocity = Vec4::Zero();
 };
 
 /// Evaluates the control law. Immutable; holds the nominal model.
@@ -57,23 +61,34 @@ class ControlLaw {
   /// @param switching_gain K in use (fixed, or the adaptive state)
   /// (Inline: it runs in every RK4 stage, and the paper's three presets each take a body
   /// compiled for their exponents; see evaluate_as.)
+  /// `out` is a ControlOutput or anything with its four fields (no zeroing to pay for).
+  /// `Config` (compiled_configuration.hpp): with Known<...>, the body of its form, without a
+  /// boundary layer (the caller has checked both: ClosedLoop::satisfies).
+  template <class Config = RunTime, class Output = ControlOutput>
   [[gnu::always_inline]] void evaluate(const Vec4& eta_hat, const Vec4& nu_hat, double cos_psi,
                                        double sin_psi, const SignalSample& reference,
-                                       const Vec4& switching_gain, ControlOutput& out) const {
-    switch (form_) {
-      case Form::antsmc:
-        return evaluate_as<9, 3>(eta_hat, nu_hat, cos_psi, sin_psi, reference, switching_gain, out);
-      case Form::ntsmc:
-        return evaluate_as<9, kNoPower>(eta_hat, nu_hat, cos_psi, sin_psi, reference,
-                                        switching_gain, out);
-      case Form::smc:
-        return evaluate_as<kLinear, kNoPower>(eta_hat, nu_hat, cos_psi, sin_psi, reference,
-                                              switching_gain, out);
-      case Form::general:
+                                       const Vec4& switching_gain, Output& out) const {
+    switch (Config::kKnown ? Config::kForm : form_) {
+      case LawForm::antsmc:
+        return evaluate_as<9, 3, Config>(eta_hat, nu_hat, cos_psi, sin_psi, reference,
+                                         switching_gain, out);
+      case LawForm::ntsmc:
+        return evaluate_as<9, kNoPower, Config>(eta_hat, nu_hat, cos_psi, sin_psi, reference,
+                                                switching_gain, out);
+      case LawForm::smc:
+        return evaluate_as<kLinear, kNoPower, Config>(eta_hat, nu_hat, cos_psi, sin_psi, reference,
+                                                      switching_gain, out);
+      case LawForm::general:
         break;
     }
-    evaluate_as<kAny, kAny>(eta_hat, nu_hat, cos_psi, sin_psi, reference, switching_gain, out);
+    evaluate_as<kAny, kAny, Config>(eta_hat, nu_hat, cos_psi, sin_psi, reference, switching_gain,
+                                    out);
   }
+
+  /// The body evaluate() runs (set at construction from the exponents and k2).
+  LawForm form() const { return form_; }
+  /// Whether a boundary layer Delta > 0 is set on some DOF (sat(s / Delta) there).
+  bool has_boundary_layer() const { return boundary_layer_; }
 
  private:
   // The exponents a body of evaluate_as is compiled for: alpha and phi in sevenths on every DOF
@@ -83,12 +98,11 @@ class ControlLaw {
   static constexpr int kAny = 0;
   static constexpr int kLinear = 7;
   static constexpr int kNoPower = -1;
-  enum class Form : unsigned char { general, antsmc, ntsmc, smc };
 
-  template <int AlphaSevenths, int PhiSevenths>
+  template <int AlphaSevenths, int PhiSevenths, class Config, class Output>
   [[gnu::always_inline]] void evaluate_as(const Vec4& eta_hat, const Vec4& nu_hat, double c,
                                           double s, const SignalSample& reference,
-                                          const Vec4& switching_gain, ControlOutput& out) const;
+                                          const Vec4& switching_gain, Output& out) const;
   // sig(e2)^alpha and sig(e2)^(2 - alpha) (kAny: alpha read at run time).
   template <int AlphaSevenths>
   [[gnu::always_inline]] void surface_powers(const packet::Real4& e2, packet::Real4& e2_alpha,
@@ -109,10 +123,10 @@ class ControlLaw {
   // The same for all four DOF, or 0: the powers then run on the four lanes at once.
   int uniform_alpha_sevenths_ = 0;
   int uniform_phi_sevenths_ = 0;
-  bool linear_surface_ = false;   // alpha = 1 on every DOF (SMC)
-  bool power_gain_zero_ = false;  // k2 = 0 on every DOF (NTSMC, SMC)
-  bool boundary_layer_ = false;   // Delta > 0 on some DOF
-  Form form_ = Form::general;     // the body of evaluate_as that evaluate() runs
+  bool linear_surface_ = false;      // alpha = 1 on every DOF (SMC)
+  bool power_gain_zero_ = false;     // k2 = 0 on every DOF (NTSMC, SMC)
+  bool boundary_layer_ = false;      // Delta > 0 on some DOF
+  LawForm form_ = LawForm::general;  // the body of evaluate_as that evaluate() runs
 };
 
 template <int AlphaSevenths>
@@ -173,15 +187,16 @@ inline packet::Real4 ControlLaw::power_term(const packet::Real4& surface) const 
   }
 }
 
-template <int AlphaSevenths, int PhiSevenths>
+template <int AlphaSevenths, int PhiSevenths, class Config, class Output>
 inline void ControlLaw::evaluate_as(const Vec4& eta_hat, const Vec4& nu_hat, double c, double s,
                                     const SignalSample& reference, const Vec4& switching_gain,
-                                    ControlOutput& out) const {
+                                    Output& out) const {
   using packet::Real4;
   const ControlLawParameters& p = parameters_;
   // Estimated tracking errors, earth-fixed (eq. 37).
   const Real4 e1 = packet::load(eta_hat) - packet::load(reference.value);
-  const Real4 e2 = packet::load(rotate(c, s, nu_hat)) - packet::load(reference.rate);
+  out.earth_velocity = rotate(c, s, nu_hat);
+  const Real4 e2 = packet::load(out.earth_velocity) - packet::load(reference.rate);
   Real4 e2_alpha;
   Real4 e2_two_minus_alpha;
   surface_powers<AlphaSevenths>(e2, e2_alpha, e2_two_minus_alpha);
@@ -191,7 +206,7 @@ inline void ControlLaw::evaluate_as(const Vec4& eta_hat, const Vec4& nu_hat, dou
   const Real4 power = power_term<PhiSevenths>(surface);
   // The switching term: sgn(s), or sat(s / Delta) where a boundary layer is set (eq. 65).
   Real4 switching = packet::sgn(surface);
-  if (boundary_layer_) {
+  if (!Config::kKnown && boundary_layer_) {
     switching =
         packet::select(packet::load(p.boundary_layer) > packet::broadcast(0.0),
                        packet::sat(surface * packet::load(boundary_layer_inverse_)), switching);

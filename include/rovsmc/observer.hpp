@@ -13,6 +13,7 @@
 #pragma once
 
 #include "rovsmc/adaptive_gain.hpp"
+#include "rovsmc/compiled_configuration.hpp"
 #include "rovsmc/types.hpp"
 #include "rovsmc/vehicle.hpp"
 
@@ -35,6 +36,14 @@ struct ObserverState {
   Vec4 gamma2 = Vec4::Zero();   ///< velocity injection gain in use [N, N m]
 };
 
+/// The two terms of the observer's right-hand side that depend on the estimate and the
+/// measured heading alone, and that the control law at the same state computes too
+/// (ControlOutput): the closed loop hands them over instead of evaluating them twice.
+struct ObserverTerms {
+  Vec4 bias_forces;     ///< C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0 [N, N m]
+  Vec4 earth_velocity;  ///< J(psi) nu_hat, the estimated earth-fixed velocity [m/s, rad/s]
+};
+
 /// Evaluates the observer's right-hand side. Immutable; holds the nominal model.
 class Observer {
  public:
@@ -54,26 +63,32 @@ class Observer {
   /// kernel's sub-steps.)
   void derivative(const ObserverState& state, const Vec4& eta_measured, double cos_psi,
                   double sin_psi, const Vec4& tau_obs, ObserverState& rate) const {
-    derivative(state, eta_measured, cos_psi, sin_psi, tau_obs, model_.bias_forces(state.nu_hat),
+    derivative(state, eta_measured, cos_psi, sin_psi, tau_obs, terms(state, cos_psi, sin_psi),
                rate);
   }
-  /// The same with nominal_model().bias_forces(state.nu_hat) given as `bias` (the control law
-  /// at the same nu_hat has it: ControlOutput::bias_forces).
+  /// The same with terms(state, cos_psi, sin_psi) given (the control law at the same state and
+  /// heading has them: ControlOutput::bias_forces and earth_velocity). `Config`: whether
+  /// gamma2 adapts, if known at compile time (compiled_configuration.hpp).
+  template <class Config = RunTime>
   void derivative(const ObserverState& state, const Vec4& eta_measured, double cos_psi,
-                  double sin_psi, const Vec4& tau_obs, const Vec4& bias,
+                  double sin_psi, const Vec4& tau_obs, const ObserverTerms& terms,
                   ObserverState& rate) const {
     const double c = cos_psi;
     const double s = sin_psi;
     // Position injection gamma1 sgn(eta - eta_hat), earth-fixed.
     const Vec4 injection = parameters_.gamma1.cwiseProduct(sgn(Vec4(eta_measured - state.eta_hat)));
-    rate.eta_hat = rotate(c, s, state.nu_hat) + injection;
+    rate.eta_hat = terms.earth_velocity + injection;
     // First-order filter: z tracks the low-frequency part of the injection.
     rate.z = (injection - state.z) * inverse_filter_time_constant_;
     // Velocity injection gamma2 sgn(z), rotated into the body frame (J^-1 = J^T).
     const Vec4 velocity_injection =
         rotate_transposed(c, s, state.gamma2.cwiseProduct(sgn(state.z)));
-    rate.nu_hat = model_.acceleration_from_bias(bias, velocity_injection + tau_obs);
-    rate.gamma2 = parameters_.gamma2.derivative(state.gamma2, state.z);
+    rate.nu_hat = model_.acceleration_from_bias(terms.bias_forces, velocity_injection + tau_obs);
+    rate.gamma2 = parameters_.gamma2.derivative<Config::kAdaptiveGamma2>(state.gamma2, state.z);
+  }
+  /// C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0 and J(psi) nu_hat at `state`.
+  ObserverTerms terms(const ObserverState& state, double cos_psi, double sin_psi) const {
+    return {model_.bias_forces(state.nu_hat), rotate(cos_psi, sin_psi, state.nu_hat)};
   }
 
  private:

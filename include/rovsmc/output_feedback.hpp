@@ -16,6 +16,7 @@
 
 #include <cmath>
 
+#include "rovsmc/compiled_configuration.hpp"
 #include "rovsmc/control_law.hpp"
 #include "rovsmc/heading.hpp"
 #include "rovsmc/observer.hpp"
@@ -87,9 +88,9 @@ struct ControllerInputs {
   PositionMeasurement measured;          ///< y and its heading
   Vec4 observer_force = Vec4::Zero();    ///< tau_obs = B f_cmd of the applied command [N, N m]
   Vec4 sliding_variable = Vec4::Zero();  ///< s that drives the adaptive K (eq. 40)
-  /// C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0 at the state's nu_hat when the caller has it
-  /// (output() at the same state gives it), or null: the observer then evaluates it.
-  const Vec4* bias_forces = nullptr;
+  /// The observer's terms at the state and the measured heading when the caller has them
+  /// (output() at the same state gives them), or null: the observer then evaluates them.
+  const ObserverTerms* observer_terms = nullptr;
 };
 
 /// Observer + law + gain law + allocation. Immutable; holds the nominal model and the
@@ -128,40 +129,45 @@ class OutputFeedbackLaw {
   /// (ControllerOutput, ClosedLoopOutputs). A wls allocation starts cold, from the limits
   /// clamp(B+ tau) hits: the command is a function of tau alone, in the loop and the kernel
   /// alike (docs/allocation.md, "Warm start", for why not from the previous working set).
-  /// `bias_forces`, if given, receives C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0 at the state
-  /// (for ControllerInputs::bias_forces; untouched in open loop).
-  template <class State, class Output>
+  /// `observer_terms`, if given, receives the law's C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0
+  /// and J(psi) nu_hat (for ControllerInputs::observer_terms; untouched in open loop).
+  /// `Config`: what is known of the configuration at compile time (compiled_configuration.hpp;
+  /// the caller has checked Known<...> against it).
+  template <class Config = RunTime, class State, class Output>
   [[gnu::always_inline]] void output(double t, const State& state, double cos_psi, double sin_psi,
                                      const SignalSample& reference, Output& out,
-                                     Vec4* bias_forces = nullptr) const {
-    if (parameters_.open_loop.enabled) [[unlikely]] {
+                                     ObserverTerms* observer_terms = nullptr) const {
+    if (!Config::kKnown && parameters_.open_loop.enabled) [[unlikely]] {
       open_loop_output(t, out);
       return;
     }
-    ControlOutput control;
-    law_.evaluate(state.eta_hat(), state.nu_hat(), cos_psi, sin_psi, reference,
-                  state.switching_gain(), control);
+    struct {  // ControlOutput's fields, all written by evaluate (no zeros stored first)
+      Vec4 tau, sliding_variable, bias_forces, earth_velocity;
+    } control;
+    law_.evaluate<Config>(state.eta_hat(), state.nu_hat(), cos_psi, sin_psi, reference,
+                          state.switching_gain(), control);
     out.tau = control.tau;
     out.sliding_variable = control.sliding_variable;
-    allocate(control.tau, out);
-    if (bias_forces != nullptr) *bias_forces = control.bias_forces;
+    allocate<Config>(control.tau, out);
+    if (observer_terms != nullptr) *observer_terms = {control.bias_forces, control.earth_velocity};
   }
 
   /// The inputs of derivative(): y, the command applied (what the observer believes the
   /// thrusters were asked for) and the sliding variable driving K.
+  template <class Config = RunTime>
   [[gnu::always_inline]] ControllerInputs inputs(const PositionMeasurement& measured,
                                                  const ThrustVector& applied_command,
                                                  const Vec4& sliding_variable) const {
-    return {measured, thrusters_.body_force(applied_command), sliding_variable};
+    return {measured, thrusters_.body_force<Config::kThrusters>(applied_command), sliding_variable};
   }
 
   /// d/dt of the controller state: observer (eqs. 36/62) and K (eq. 40; zero when fixed).
   /// `state` and `rate` are ControllerStates or anything with their named views
   /// (ClosedLoopState: written in place).
-  template <class State, class Rate>
+  template <class Config = RunTime, class State, class Rate>
   [[gnu::always_inline]] void derivative(const State& state, const ControllerInputs& in,
                                          Rate& rate) const {
-    if (parameters_.open_loop.enabled) [[unlikely]] {
+    if (!Config::kKnown && parameters_.open_loop.enabled) [[unlikely]] {
       rate.eta_hat().setZero();
       rate.nu_hat().setZero();
       rate.filter().setZero();
@@ -171,9 +177,9 @@ class OutputFeedbackLaw {
     }
     const ObserverState o{state.eta_hat(), state.nu_hat(), state.filter(), state.gamma2()};
     ObserverState o_rate;
-    if (in.bias_forces != nullptr) {
-      observer_.derivative(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,
-                           in.observer_force, *in.bias_forces, o_rate);
+    if (in.observer_terms != nullptr) {
+      observer_.derivative<Config>(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,
+                                   in.observer_force, *in.observer_terms, o_rate);
     } else {
       observer_.derivative(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,
                            in.observer_force, o_rate);
@@ -182,8 +188,8 @@ class OutputFeedbackLaw {
     rate.nu_hat() = o_rate.nu_hat;
     rate.filter() = o_rate.z;
     rate.gamma2() = o_rate.gamma2;
-    rate.switching_gain() =
-        parameters_.law.gain.derivative(state.switching_gain(), in.sliding_variable);
+    rate.switching_gain() = parameters_.law.gain.derivative<Config::kAdaptiveGain>(
+        state.switching_gain(), in.sliding_variable);
   }
 
  private:
@@ -205,10 +211,11 @@ class OutputFeedbackLaw {
   }
 
   // f_cmd of tau into `out`, with the iterations: the one allocation of both outputs.
-  template <class Output>
+  template <class Config = RunTime, class Output>
   [[gnu::always_inline]] void allocate(const Vec4& tau, Output& out) const {
     const Allocator& allocator = thrusters_.allocator();
-    if (allocator.parameters().method == AllocationMethod::pseudoinverse) [[likely]] {
+    if (Config::kKnown || allocator.parameters().method == AllocationMethod::pseudoinverse)
+        [[likely]] {
       // The paper's clamp(B+ tau), straight into the output (no result to copy).
       out.command = allocator.pseudoinverse_command(tau);
       out.allocation_iterations = 0;

@@ -81,11 +81,21 @@ struct SimulationResult {
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink = nullptr);
 
+namespace detail {
+/// simulate() with the right-hand side's general body (RunTime) for every configuration,
+/// where simulate() runs the paper's presets with bodies compiled for them
+/// (compiled_configuration.hpp): for the test that both give the same bits.
+SimulationResult simulate_run_time_body(const ClosedLoop& loop, const InitialConditions& initial,
+                                        const SimulationSettings& settings,
+                                        LogSink* sink = nullptr);
+}  // namespace detail
+
 /// The time grid of step h: t_k = k / (1/h) when 1/h is an integer (so 0.001 prints as
 /// 0.001), k h otherwise. The choice is made once, at construction.
 class TimeGrid {
  public:
   explicit TimeGrid(double h);
+  double step() const { return step_; }
   double time(std::int64_t k) const {
     return divide_ ? static_cast<double>(k) / rate_ : static_cast<double>(k) * step_;
   }
@@ -119,6 +129,16 @@ class StageTimeSignals {
   /// The signals at t_k, t_k + h/2 and t_k + h.
   void at_step(std::int64_t k, TimeSignals& start, TimeSignals& middle, TimeSignals& end);
 
+  /// at_step's three signals of step k, held here, with `time` set to RK4's stage times t_k,
+  /// t_k + h/2 and t_k + h (t_k = grid_time(k, h)). After step k - 1, stage 4's signals of that
+  /// step serve as stage 1's of step k (the same numbers, as at_step's test shows), so a loop
+  /// over consecutive steps evaluates two instants per step instead of three.
+  void advance_to(std::int64_t k);
+  /// The signals of RK4 stage 0..3 of the step advance_to was last given.
+  const TimeSignals& of_stage(int stage) const {
+    return signals_[kSignalsOfStage[static_cast<std::size_t>(stage)]];
+  }
+
  private:
   struct Phases {
     SinePhase reference;
@@ -131,6 +151,8 @@ class StageTimeSignals {
   std::array<Phases, 2 * kAnchorEvery + 1> rotations_;  // omega j h/2, j = 0 .. 2 kAnchorEvery
   std::int64_t anchor_step_ = -1;
   Phases anchor_;
+  std::array<TimeSignals, 3> signals_;  // advance_to's start, middle and end
+  std::int64_t step_ = -2;              // the step advance_to was last given
 };
 
 }  // namespace rovsmc

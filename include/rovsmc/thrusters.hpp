@@ -107,9 +107,13 @@ class Thrusters {
 
   /// Body force of the thrusters, tau = B f, over the count() columns in use: a fixed-size
   /// product for the common counts (for the paper's five, the operations of a fixed 4 x 5 B).
-  /// `f` is a ThrustVector or the state's thrust block (no copy).
-  template <class F>
+  /// `f` is a ThrustVector or the state's thrust block (no copy). `Count` > 0 states count()
+  /// at compile time (compiled_configuration.hpp); 0 reads it.
+  template <int Count = 0, class F>
   [[gnu::always_inline]] Vec4 body_force(const Eigen::MatrixBase<F>& f) const {
+    // (The counts the switch below has fixed sizes for: the same operations, so the same bits.)
+    static_assert(Count == 0 || Count == 5 || Count == 8);
+    if constexpr (Count > 0) return b_.leftCols<Count>() * f.template head<Count>();
     switch (count_) {
       case 5:  // the paper's vehicle
         return b_.leftCols<5>() * f.template head<5>();
@@ -126,10 +130,10 @@ class Thrusters {
     return rate;
   }
   /// The same into `rate` (a ThrustVector or the state's thrust block); `f` likewise. Up to 8
-  /// thrusters, on the leading 8 entries only (the rest zero).
-  template <class F, class Rate>
+  /// thrusters, on the leading 8 entries only (the rest zero). `Count` as for body_force.
+  template <int Count = 0, class F, class Rate>
   void lag_derivative(const Eigen::MatrixBase<F>& f, const ThrustVector& f_cmd, Rate&& rate) const {
-    if (count_ > kNarrow) {
+    if (Count > kNarrow || (Count == 0 && count_ > kNarrow)) {
       rate = (f_cmd - f).cwiseProduct(inverse_time_constant_);
       return;
     }
