@@ -77,6 +77,8 @@ add_library(rovsmc
   src/sensor.cpp
   src/signals.cpp
   src/simulation.cpp
+  src/simulation_bodies_5.cpp
+  src/simulation_bodies_8.cpp
   src/study.cpp
   src/study_csv.cpp
   src/study_report.cpp

@@ -1,10 +1,14 @@
-// The right-hand side's bodies compiled for the paper's presets (compiled_configuration.hpp)
+// The right-hand side's bodies compiled for the paper's presets on five and on eight thrusters
+// (compiled_configuration.hpp, src/simulation_loop.hpp)
 // against the general body that reads every switch at run time: which loops take them, and that
 // both give the same bits over a run (final state and every metric, which sum every step's
 // outputs).
 #include <gtest/gtest.h>
 
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "layouts.hpp"
 #include "rovsmc/closed_loop.hpp"
@@ -43,7 +47,8 @@ TEST(CompiledConfiguration, ThePaperPresetsSatisfyTheirOwnAndNoOther) {
 }
 
 // Every switch a Known configuration compiles away, changed one at a time on ANTSMC: the loop
-// then no longer satisfies it (and simulate() takes the general body).
+// then no longer satisfies it (simulate() takes the general body, or with eight thrusters the
+// Heavy's).
 TEST(CompiledConfiguration, EachSwitchItCompilesAwayIsChecked) {
   std::vector<std::pair<std::string, ClosedLoopParameters>> cases;
   const ClosedLoopParameters paper = with_controller(antsmc_preset());
@@ -82,18 +87,43 @@ void expect_same_run(const SimulationResult& a, const SimulationResult& b, const
   }
 }
 
+using HeavyAntsmc = Known<LawForm::antsmc, 8, true, true>;
+using HeavyNtsmc = Known<LawForm::ntsmc, 8, false, false>;
+using HeavySmc = Known<LawForm::smc, 8, false, false>;
+
+TEST(CompiledConfiguration, TheHeavysPresetsSatisfyTheirEightThrusterBodies) {
+  for (const auto& [controller, antsmc, ntsmc, smc] :
+       {std::tuple{antsmc_preset(), true, false, false},
+        std::tuple{ntsmc_preset(), false, true, false},
+        std::tuple{smc_preset(), false, false, true}}) {
+    ClosedLoopParameters p = with_controller(controller);
+    p.thrusters = test::bluerov2_heavy();
+    const ClosedLoop loop(p);
+    EXPECT_EQ(loop.satisfies<HeavyAntsmc>(), antsmc);
+    EXPECT_EQ(loop.satisfies<HeavyNtsmc>(), ntsmc);
+    EXPECT_EQ(loop.satisfies<HeavySmc>(), smc);
+    EXPECT_FALSE(loop.satisfies<PaperAntsmc>());
+  }
+}
+
 // The compiled bodies and the general one over 1 s (5000 RK4 steps, the observer's transient and
-// the adaptive gains moving): the same bits. The paper's 50-s runs are the golden files'.
+// the adaptive gains moving): the same bits, on the paper's five thrusters and the Heavy's
+// eight. The paper's 50-s runs are the golden files'.
 TEST(CompiledConfiguration, CompiledBodiesGiveTheGeneralBodysBits) {
   SimulationSettings settings;
   settings.duration = 1.0;
   settings.settling_time = 0.5;
-  for (const auto& [name, controller] :
-       {std::pair{"antsmc", antsmc_preset()}, std::pair{"ntsmc", ntsmc_preset()},
-        std::pair{"smc", smc_preset()}}) {
-    const ClosedLoop loop(with_controller(controller));
-    expect_same_run(simulate(loop, {}, settings),
-                    detail::simulate_run_time_body(loop, {}, settings), name);
+  for (const bool heavy : {false, true}) {
+    for (const auto& [name, controller] :
+         {std::pair{"antsmc", antsmc_preset()}, std::pair{"ntsmc", ntsmc_preset()},
+          std::pair{"smc", smc_preset()}}) {
+      ClosedLoopParameters p = with_controller(controller);
+      if (heavy) p.thrusters = test::bluerov2_heavy();
+      const ClosedLoop loop(p);
+      const std::string label = std::string(name) + (heavy ? " on eight thrusters" : "");
+      expect_same_run(simulate(loop, {}, settings),
+                      detail::simulate_run_time_body(loop, {}, settings), label.c_str());
+    }
   }
 }
 

@@ -1,0 +1,234 @@
+// The simulation loop of simulate() (simulation.cpp), private to the library: the RK4 loop over
+// the time grid with the metrics, the log and the fault check, for a continuous controller
+// (the paper's) or the sampled-data kernel. A template, so that each body of the right-hand
+// side compiled for a configuration (compiled_configuration.hpp) gets its own loop: one
+// translation unit per thruster count (simulation_bodies_5.cpp, simulation_bodies_8.cpp), since
+// GCC's inlining budget is per translation unit and six loops in one left some of the paper's
+// inlined calls out of line
+// (+140 instructions per step, docs/performance.md).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+#include "rovsmc/closed_loop.hpp"
+#include "rovsmc/compiled_configuration.hpp"
+#include "rovsmc/metrics.hpp"
+#include "rovsmc/packet.hpp"
+#include "rovsmc/rk4.hpp"
+#include "rovsmc/sensor.hpp"
+#include "rovsmc/simulation.hpp"
+
+namespace rovsmc::detail {
+
+// First component that is non-finite or beyond the limit, or -1. NaN fails `<`.
+inline int first_fault(const ClosedLoopState& x, double limit) {
+  // One packet test per four components first; the search only runs on a fault.
+  static_assert(kStateSize % 4 == 0);
+  const packet::Real4 bound = packet::broadcast(limit);
+  packet::Mask4 inside = packet::abs(packet::load(x.x.data())) < bound;
+  for (int i = 4; i < kStateSize; i += 4) {
+    inside &= packet::abs(packet::load(x.x.data() + i)) < bound;
+  }
+  if (packet::all(inside)) return -1;
+  for (int i = 0; i < kStateSize; ++i) {
+    if (!(std::abs(x.x[i]) < limit)) return i;
+  }
+  return -1;
+}
+
+// The two ways the controller runs, as policies of the one simulation loop below.
+//
+// sample(k, t, x): called before step k (and once at the end, k = n) with the state at t; may
+// update the controller's part of x. rhs(signals, x, dx, out): the closed loop's right-hand
+// side. final_outputs(signals, x, out): the outputs at the last instant.
+
+// The measured position the controller sees (sensor.hpp): with the ideal sensor, the true eta
+// of the state itself (the paper; no copy, bit for bit); otherwise the sensor's latest
+// delivered reading, advanced once per plant step and held over the step's RK4 stages.
+class Measurement {
+ public:
+  Measurement(const ClosedLoop& loop, double step)
+      : ideal_(loop.parameters().sensor.ideal()), sensor_(loop.parameters().sensor, step) {}
+  bool ideal() const { return ideal_; }
+  // Before plant step k, with the true state at t = k h.
+  void step(std::int64_t k, const ClosedLoopState& x) {
+    if (ideal_) return;
+    sensor_.step(k, x.eta());
+    held_ = PositionMeasurement::of(sensor_.measurement());
+  }
+  const PositionMeasurement& held() const { return held_; }
+  Vec4 position(const ClosedLoopState& x) const { return ideal_ ? Vec4(x.eta()) : held_.eta; }
+  // For LogRow::measured: the reading, or null with the ideal sensor.
+  const Vec4* logged() const { return ideal_ ? nullptr : &held_.eta; }
+
+ private:
+  bool ideal_;
+  PositionSensor sensor_;
+  PositionMeasurement held_;
+};
+
+// The paper's: the controller is part of the ODE, evaluated in every RK4 stage. With a
+// Known<...> Config (compiled_configuration.hpp) the loop satisfies and the ideal sensor, the
+// right-hand side's body compiled for it.
+template <class Config>
+class ContinuousController {
+ public:
+  ContinuousController(const ClosedLoop& loop, const Measurement& measurement)
+      : loop_(loop), measurement_(measurement) {}
+  void sample(std::int64_t, double, ClosedLoopState&) {}
+  [[gnu::always_inline]] void rhs(const TimeSignals& signals, const ClosedLoopState& x,
+                                  ClosedLoopState& dx, ClosedLoopOutputs& out) const {
+    if (Config::kKnown || measurement_.ideal()) {
+      loop_.derivative_inline<Config>(signals, x, dx, out);
+    } else {
+      loop_.derivative(signals, x, measurement_.held(), dx, out);
+    }
+  }
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState& x,
+                     ClosedLoopOutputs& out) const {
+    ClosedLoopState dx;
+    rhs(signals, x, dx, out);
+  }
+
+ private:
+  const ClosedLoop& loop_;
+  const Measurement& measurement_;
+};
+
+template <class Controller>
+SimulationResult simulation_loop(const ClosedLoop& loop, Measurement& measurement,
+                                 Controller& controller, const InitialConditions& initial,
+                                 const SimulationSettings& settings, LogSink* sink) {
+  const double h = settings.step;
+  const std::int64_t n = settings.steps();
+  const std::int64_t log_every = settings.log_every();
+  const TimeGrid grid(h);
+
+  SimulationResult result;
+  MetricsAccumulator metrics(loop.thrusters(), settings.settling_time, settings.convergence_band,
+                             settings.observer_convergence_band, settings.allocation_metrics);
+  // The state at t_k and at t_k+1, alternating: the step writes the new state into the other
+  // buffer, so the one at t_k stays for the metrics and the log without a copy.
+  std::array<ClosedLoopState, 2> states;
+  states[0] = loop.initial_state(initial);
+  ClosedLoopState* x_k = &states[0];
+  ClosedLoopState* x_next = &states[1];
+  ClosedLoopState k1, k2, k3, k4, scratch;
+  ClosedLoopOutputs outputs;        // at the start of the current step (stage 1)
+  ClosedLoopOutputs stage_outputs;  // stages 2-4, discarded
+  // The time signals at the step's three stage times; stages 2 and 3 share t + h/2.
+  StageTimeSignals stage_signals(loop, h);
+  int stage = 0;  // RK4 stage 0..3 of the current step
+  // (Inlined once, in rk4_step's loop over the stages: no call, no prologue per stage.)
+  const auto rhs = [&](double, const ClosedLoopState& state, ClosedLoopState& rate)
+      __attribute__((always_inline)) {
+    controller.rhs(stage_signals.of_stage(stage), state, rate,
+                   stage == 0 ? outputs : stage_outputs);
+    ++stage;
+  };
+
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double t = grid.time(k);
+    ClosedLoopState& x = *x_k;
+    measurement.step(k, x);
+    controller.sample(k, t, x);
+    stage_signals.advance_to(k);
+    stage = 0;
+    rk4_step(rhs, t, h, x, *x_next, k1, k2, k3, k4, scratch);
+    metrics.add(t, x, outputs, h);
+    if (sink != nullptr && k % log_every == 0) {
+      sink->write({t, &x, &outputs, measurement.logged()});
+    }
+
+    const ClosedLoopState& next = *x_next;
+    if (const int bad = first_fault(next, settings.divergence_limit); bad >= 0) {
+      result.ok = false;
+      result.fault = {grid.time(k + 1), bad, next.x[bad]};
+      result.final_state = next;
+      result.final_time = result.fault.time;
+      result.metrics = metrics.finish(x, t);
+      return result;
+    }
+    if (sink != nullptr && (k + 1) % kStopPollSteps == 0 && sink->stop_requested()) {
+      result.ok = false;
+      result.interrupted = true;
+      result.final_state = next;
+      result.final_time = grid.time(k + 1);
+      result.metrics = metrics.finish(x, t);
+      return result;
+    }
+    std::swap(x_k, x_next);
+  }
+  ClosedLoopState& x = *x_k;
+
+  // The last instant: outputs at the final state, logged and counted (no step follows it).
+  const double t_end = grid.time(n);
+  measurement.step(n, x);
+  controller.sample(n, t_end, x);
+  TimeSignals end_signals;
+  loop.time_signals(t_end, end_signals);
+  controller.final_outputs(end_signals, x, outputs);
+  metrics.add(t_end, x, outputs, 0.0);
+  if (sink != nullptr && n % log_every == 0) {
+    sink->write({t_end, &x, &outputs, measurement.logged()});
+  }
+  result.final_state = x;
+  result.final_time = t_end;
+  result.metrics = metrics.finish(x, t_end);
+  return result;
+}
+
+template <class Config>
+SimulationResult run_continuous(const ClosedLoop& loop, Measurement& measurement,
+                                const InitialConditions& initial,
+                                const SimulationSettings& settings, LogSink* sink) {
+  ContinuousController<Config> controller(loop, measurement);
+  return simulation_loop(loop, measurement, controller, initial, settings, sink);
+}
+
+// Compiled bodies: a list of Known<...> configurations and the run in the first one a loop
+// satisfies. Instantiated in simulation_bodies.cpp, one translation unit per list.
+template <class... Configs>
+struct CompiledBodies {};
+
+template <class... Configs>
+bool run_compiled(CompiledBodies<Configs...>, const ClosedLoop& loop, Measurement& measurement,
+                  const InitialConditions& initial, const SimulationSettings& settings,
+                  LogSink* sink, SimulationResult& result) {
+  const auto attempt = [&]<class Config>() {
+    if (!loop.satisfies<Config>()) return false;
+    result = run_continuous<Config>(loop, measurement, initial, settings, sink);
+    return true;
+  };
+  return (attempt.template operator()<Configs>() || ...);
+}
+
+/// The paper's three presets (Table II; the observer's gamma2 adapts with the ASMO of ANTSMC
+/// only) on `Thrusters` thrusters: the bodies simulate() has compiled.
+template <int Thrusters>
+using PresetBodies = CompiledBodies<Known<LawForm::antsmc, Thrusters, true, true>,
+                                    Known<LawForm::ntsmc, Thrusters, false, false>,
+                                    Known<LawForm::smc, Thrusters, false, false>>;
+
+/// The run of `loop` in the body of PresetBodies<Thrusters> that it satisfies, into `result`;
+/// false when it satisfies none. Instantiated for 5 (the paper's vehicle;
+/// simulation_bodies_5.cpp) and 8 (the BlueROV2 Heavy; simulation_bodies_8.cpp), one translation
+/// unit each, and nowhere else (extern below).
+template <int Thrusters>
+bool run_compiled_presets(const ClosedLoop& loop, Measurement& measurement,
+                          const InitialConditions& initial, const SimulationSettings& settings,
+                          LogSink* sink, SimulationResult& result) {
+  return run_compiled(PresetBodies<Thrusters>{}, loop, measurement, initial, settings, sink,
+                      result);
+}
+extern template bool run_compiled_presets<5>(const ClosedLoop&, Measurement&,
+                                             const InitialConditions&, const SimulationSettings&,
+                                             LogSink*, SimulationResult&);
+extern template bool run_compiled_presets<8>(const ClosedLoop&, Measurement&,
+                                             const InitialConditions&, const SimulationSettings&,
+                                             LogSink*, SimulationResult&);
+
+}  // namespace rovsmc::detail
