@@ -1,5 +1,6 @@
 #include "rovsmc/metrics_json.hpp"
 
+#include "json_documents.hpp"
 #include "json_text.hpp"
 
 namespace rovsmc {
@@ -36,9 +37,11 @@ Json run_json(const RunRecord& run, const SimulationSettings& settings) {
 
 }  // namespace
 
-std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
-                         const std::string& scenario_source, std::optional<double> boundary_layer,
-                         const ThrusterParameters& thrusters) {
+namespace detail {
+
+Json metrics_document(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
+                      const std::string& scenario_source, std::optional<double> boundary_layer,
+                      const ThrusterParameters& thrusters) {
   Json j;
   j["generator"] = "rovsmc";
   j["scenario"] = scenario_source;
@@ -59,9 +62,17 @@ std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSet
                    {"observer_convergence_band", settings.observer_convergence_band}};
   Json& controllers = j["controllers"] = Json::object();
   for (const RunRecord& run : runs) controllers[run.name] = run_json(run, settings);
-  j["metric_schema"] =
-      detail::metric_schema_json(runs.empty() ? Metrics() : runs.front().result.metrics);
-  return detail::json_text(j);
+  j["metric_schema"] = metric_schema_json(runs.empty() ? Metrics() : runs.front().result.metrics);
+  return j;
+}
+
+}  // namespace detail
+
+std::string metrics_json(const std::vector<RunRecord>& runs, const SimulationSettings& settings,
+                         const std::string& scenario_source, std::optional<double> boundary_layer,
+                         const ThrusterParameters& thrusters) {
+  return detail::json_text(
+      detail::metrics_document(runs, settings, scenario_source, boundary_layer, thrusters));
 }
 
 }  // namespace rovsmc

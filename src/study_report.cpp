@@ -13,6 +13,7 @@
 #include <span>
 #include <system_error>
 
+#include "json_documents.hpp"
 #include "json_text.hpp"
 #include "rovsmc/output_file.hpp"
 
@@ -167,7 +168,9 @@ double percentile(const std::vector<double>& sorted, double p) {
   return sorted[below] + fraction * (sorted[above] - sorted[below]);
 }
 
-std::string summary_json(const Study& study, const std::vector<StudyRun>& runs, bool partial) {
+namespace detail {
+
+Json summary_document(const Study& study, const std::vector<StudyRun>& runs, bool partial) {
   const std::vector<ControllerStats> stats = statistics(study, runs);
   Json j;
   j["study"] = study.source;
@@ -186,8 +189,14 @@ std::string summary_json(const Study& study, const std::vector<StudyRun>& runs, 
   for (const MainMetric& m : main_metrics()) metrics[m.name] = m.meaning();
   Json& controllers = j["controllers"] = Json::object();
   for (const ControllerStats& s : stats) controllers[s.name] = controller_json(s);
-  j["metric_schema"] = detail::metric_schema_json(Metrics());
-  return detail::json_text(j);
+  j["metric_schema"] = metric_schema_json(Metrics());
+  return j;
+}
+
+}  // namespace detail
+
+std::string summary_json(const Study& study, const std::vector<StudyRun>& runs, bool partial) {
+  return detail::json_text(detail::summary_document(study, runs, partial));
 }
 
 std::string summary_md(const Study& study, const std::vector<StudyRun>& runs, bool partial) {

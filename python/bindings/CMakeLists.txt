@@ -17,7 +17,11 @@ set(ROVSMC_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 pybind11_add_module(rovsmc_python NO_EXTRAS module.cpp)
 set_target_properties(rovsmc_python PROPERTIES OUTPUT_NAME rovsmc
   LIBRARY_OUTPUT_DIRECTORY ${ROVSMC_PYTHON_DIR})
-target_link_libraries(rovsmc_python PRIVATE rovsmc::rovsmc rovsmc_build_options)
+# src/json_documents.hpp: metrics.json and summary.json as values (Run.metrics, Study.summary
+# typed, not read back from their text).
+target_include_directories(rovsmc_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(rovsmc_python PRIVATE rovsmc::rovsmc nlohmann_json::nlohmann_json
+  rovsmc_build_options)
 # The stubs beside the module, for editors and type checkers.
 configure_file(rovsmc.pyi ${ROVSMC_PYTHON_DIR}/rovsmc.pyi COPYONLY)
 

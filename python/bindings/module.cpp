@@ -12,12 +12,15 @@
 #include <filesystem>
 
 #include <atomic>
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "interruptible.hpp"
+#include "json_documents.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/metrics_json.hpp"
 #include "rovsmc/output_file.hpp"
@@ -41,8 +44,36 @@ Eigen::Index thruster_count(const ClosedLoopParameters& loop) {
 }
 
 // A JSON document of the library as Python objects (dicts keep the library's key order).
-py::object from_json(const std::string& text) {
-  return py::module_::import("json").attr("loads")(text);
+// A JSON document of the library (json_documents.hpp) as Python values: objects as dicts in the
+// document's key order, numbers as int or float as built, non-finite as None (as json_text()
+// writes null), without going through the text.
+py::object to_python(const detail::Json& j) {
+  switch (j.type()) {
+    case detail::Json::value_t::object: {
+      py::dict d;
+      for (const auto& [key, value] : j.items()) d[py::str(key)] = to_python(value);
+      return d;
+    }
+    case detail::Json::value_t::array: {
+      py::list l;
+      for (const detail::Json& value : j) l.append(to_python(value));
+      return l;
+    }
+    case detail::Json::value_t::string:
+      return py::str(j.get_ref<const std::string&>());
+    case detail::Json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case detail::Json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case detail::Json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case detail::Json::value_t::number_float: {
+      const double v = j.get<double>();
+      return std::isfinite(v) ? py::object(py::float_(v)) : py::none();
+    }
+    default:
+      return py::none();
+  }
 }
 
 // The exception types the module raises besides the registered ScenarioError and StudyError.
@@ -190,8 +221,8 @@ PyRun simulate_run(const PyScenario& scenario_in, const std::string& name,
         {run.rows}, {sizeof(double)}, run.block.data() + c * capacity, run.block);
   }
   const RunRecord record{name, result, controller.sampling};
-  run.metrics = from_json(
-      metrics_json({record}, s.simulation, scenario.source_name()))["controllers"][py::str(name)];
+  run.metrics = to_python(detail::metrics_document({record}, s.simulation,
+                                                   scenario.source_name())["controllers"][name]);
   if (!result.ok && check) {
     const py::object error = make_diverged(run, result, s.simulation.divergence_limit);
     PyErr_SetObject(g_diverged.ptr(), error.ptr());
@@ -313,7 +344,7 @@ PyStudy run_study(const std::filesystem::path& path, std::optional<long long> sa
       },
       g_study_stop);
   out.table = runs_table(out.study, out.runs);
-  out.summary = from_json(summary_json(out.study, out.runs, false));
+  out.summary = to_python(detail::summary_document(out.study, out.runs, false));
   return out;
 }
 

@@ -43,6 +43,19 @@ def test_simulate_equals_cli(tmp_path, controller, overrides):
     assert ("allocation_residual_rms" in run.metrics) == wls
 
 
+def test_metrics_are_the_values_not_their_text_read_back():
+    # The document metrics.json is written from, converted to Python directly: every number as
+    # built (json.loads of the text would give the int 2 for simulated_time), non-finite as None
+    # as the file's null; equal to the file's values all the same.
+    scenario = rovsmc.load_scenario(overrides=["simulation.duration=2", "simulation.settling_time=1.9999"])
+    run = rovsmc.simulate(scenario, "ntsmc")
+    assert type(run.metrics["simulated_time"]) is float and run.metrics["simulated_time"] == 2.0
+    assert type(run.metrics["tracking_rms"]["x"]) is float
+    assert type(run.metrics["sampling"]["mode"]) is str
+    # One settled sample: no total variation yet, NaN in Metrics, null in metrics.json.
+    assert run.metrics["tau_total_variation"]["x"] is None
+
+
 def test_columns_follow_the_sensor():
     ideal = rovsmc.simulate(rovsmc.load_scenario(overrides=["simulation.duration=1", "simulation.settling_time=0"]), "smc")
     noisy = rovsmc.simulate(
