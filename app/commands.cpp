@@ -98,11 +98,9 @@ RunRecord run_one(const Scenario& scenario, const std::string& name,
           " at t = " + format_double(result.final_time) + " s; rows up to then in " + partial);
   } else {
     const std::string partial = csv.commit_partial();
-    error(
-        "controller '" + name + "' failed numerically at t = " + format_double(result.fault.time) +
-        " s: " + state_name(result.fault.state_index) + " = " + format_double(result.fault.value) +
-        " (non-finite or beyond simulation.divergence_limit = " +
-        format_double(scenario.simulation.divergence_limit) + "); rows up to then in " + partial);
+    error("controller '" + name + "' failed numerically " +
+          describe(result.fault, scenario.simulation.divergence_limit) + "; rows up to then in " +
+          partial);
   }
   return {name, std::move(result), sampling};
 }

@@ -4,12 +4,20 @@
 #include <cmath>
 #include <utility>
 
+#include "rovsmc/output_file.hpp"
 #include "rovsmc/rk4.hpp"
 #include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/sensor.hpp"
 #include "simulation_loop.hpp"
 
 namespace rovsmc {
+
+std::string describe(const NumericalFault& fault, double divergence_limit) {
+  return "at t = " + format_double(fault.time) + " s: " + state_name(fault.state_index) + " = " +
+         format_double(fault.value) +
+         " (non-finite or beyond simulation.divergence_limit = " + format_double(divergence_limit) +
+         ")";
+}
 
 std::int64_t SimulationSettings::steps() const {
   return static_cast<std::int64_t>(std::llround(duration / step));

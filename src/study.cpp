@@ -73,11 +73,7 @@ StudyRun run_controller(const Scenario& scenario, const Sample& sample, const st
       run.reason = "stopped at t = " + format_double(result.final_time) + " s";
     } else {
       run.status = StudyRun::Status::kDiverged;
-      run.reason = "at t = " + format_double(result.fault.time) +
-                   " s: " + state_name(result.fault.state_index) + " = " +
-                   format_double(result.fault.value) +
-                   " (non-finite or beyond simulation.divergence_limit = " +
-                   format_double(scenario.simulation.divergence_limit) + ")";
+      run.reason = describe(result.fault, scenario.simulation.divergence_limit);
     }
   } catch (const std::exception& e) {
     run.status = StudyRun::Status::kFailed;

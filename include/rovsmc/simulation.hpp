@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/metrics.hpp"
@@ -59,6 +60,11 @@ struct NumericalFault {
   int state_index = -1;  ///< component of ClosedLoopState::x, see state_name()
   double value = 0.0;    ///< its value (non-finite or beyond divergence_limit)
 };
+
+/// "at t = T s: STATE = V (non-finite or beyond simulation.divergence_limit = L)", numbers as
+/// format_double writes them: the one description of a fault, which the CLI, a study's runs.csv
+/// and the Python module's SimulationDiverged each put after the controller's name.
+std::string describe(const NumericalFault& fault, double divergence_limit);
 
 struct SimulationResult {
   Metrics metrics;

@@ -181,10 +181,7 @@ struct PyRun {
 py::object make_diverged(const PyRun& run, const SimulationResult& result, double limit) {
   const std::string state = state_name(result.fault.state_index);
   const std::string message =
-      "controller '" + run.controller +
-      "' failed numerically at t = " + format_double(result.fault.time) + " s: " + state + " = " +
-      format_double(result.fault.value) +
-      " (non-finite or beyond simulation.divergence_limit = " + format_double(limit) + ")";
+      "controller '" + run.controller + "' failed numerically " + describe(result.fault, limit);
   py::object error = g_diverged(message);
   error.attr("time") = result.fault.time;
   error.attr("state") = state;
