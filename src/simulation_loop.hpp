@@ -4,8 +4,7 @@
 // side compiled for a configuration (compiled_configuration.hpp) gets its own loop: one
 // translation unit per thruster count (simulation_bodies_5.cpp, simulation_bodies_8.cpp), since
 // GCC's inlining budget is per translation unit and six loops in one left some of the paper's
-// inlined calls out of line
-// (+140 instructions per step, docs/performance.md).
+// inlined calls out of line (+140 instructions per step, docs/performance.md).
 #pragma once
 
 #include <array>

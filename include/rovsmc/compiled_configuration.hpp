@@ -4,9 +4,10 @@
 // allocation method, the thruster count, which gains adapt) is a run-time value: RunTime, the
 // default of every template below, reads each one where it is used, and covers every
 // configuration. In the paper's runs those switches cost about a tenth of each RK4 stage, so
-// simulate() evaluates the paper's three presets with a body compiled for them, Known<...>:
-// the same operations in the same order on the same values, so the same bits (a test runs
-// both), without the switches and with the constants folded in.
+// simulate() evaluates the paper's three presets, on its five thrusters and on the BlueROV2
+// Heavy's eight, with a body compiled for each, Known<...> (src/simulation_loop.hpp): the same
+// operations in the same order on the same values, so the same bits (a test runs both),
+// without the switches and with the constants folded in.
 #pragma once
 
 namespace rovsmc {
