@@ -80,8 +80,11 @@ add_library(rovsmc
   src/sensor.cpp
   src/signals.cpp
   src/simulation.cpp
+  src/simulation_bodies_4.cpp
   src/simulation_bodies_5.cpp
+  src/simulation_bodies_6.cpp
   src/simulation_bodies_8.cpp
+  src/simulation_bodies_12.cpp
   src/study.cpp
   src/study_csv.cpp
   src/study_report.cpp
@@ -117,6 +120,15 @@ foreach(_rovsmc_vehicle IN LISTS ROVSMC_VEHICLES)
 endforeach()
 configure_file(src/vehicles_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/vehicles_yaml.cpp @ONLY)
 target_sources(rovsmc PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/vehicles_yaml.cpp)
+# The compiled bodies (src/simulation_loop.hpp): about a dozen simulation loops per translation
+# unit, which exhaust GCC's per-unit inlining budget (the paper's ANTSMC then measured 2,845
+# instructions per step instead of 2,355: docs/performance.md, "Fourth round"); GCC only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(
+    src/simulation_bodies_4.cpp src/simulation_bodies_5.cpp src/simulation_bodies_6.cpp
+    src/simulation_bodies_8.cpp src/simulation_bodies_12.cpp
+    PROPERTIES COMPILE_OPTIONS "--param=inline-unit-growth=1000;--param=large-unit-insns=1000000")
+endif()
 add_library(rovsmc::rovsmc ALIAS rovsmc)
 target_compile_features(rovsmc PUBLIC cxx_std_20)
 target_include_directories(rovsmc PUBLIC

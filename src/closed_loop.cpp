@@ -26,7 +26,16 @@ ClosedLoop::ClosedLoop(const ClosedLoopParameters& p)
       thrusters_(p.thrusters),
       controller_(nominal_, thrusters_, p.controller),
       reference_(p.reference),
-      disturbance_(p.disturbance) {}
+      disturbance_(p.disturbance) {
+  Configuration& c = configuration_;
+  c.sampled = p.sampling.sampled();
+  c.form = control_law().form();
+  c.allocation = thrusters_.allocator().parameters().method;
+  c.thruster_bucket = thrusters_.bucket();
+  c.sensor = !p.sensor.ideal();
+  // The sampled loop integrates the plant alone; a continuous one needs a compiled law form.
+  c.compiled = c.sampled || (c.form != LawForm::general && !p.controller.open_loop.enabled);
+}
 
 ClosedLoopState ClosedLoop::initial_state(const InitialConditions& initial) const {
   ClosedLoopState s;
@@ -58,15 +67,12 @@ void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x
 void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x,
                             const PositionMeasurement& measured, ClosedLoopState& dx,
                             ClosedLoopOutputs& out) const {
-  const CosSin j = heading_cos_sin(x.eta()[3]);
-  derivative(signals, x, j.cos, j.sin, measured, dx, out);
+  derivative_inline(signals, x, measured, dx, out);
 }
 
 void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                   const ThrustVector& command, ClosedLoopState& dx) const {
-  const CosSin j = heading_cos_sin(x.eta()[3]);
-  plant_derivative(signals, x, j.cos, j.sin, command, dx);
-  dx.controller().setZero();
+  plant_derivative_inline(signals, x, command, dx);
 }
 
 }  // namespace rovsmc

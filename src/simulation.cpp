@@ -84,72 +84,22 @@ namespace {
 
 using detail::Measurement;
 
-// The kernel of sampled_controller.hpp, updated every `every` steps on the position measured at
-// that instant; between samples its command is held (zero-order hold) and only the plant moves.
-class ZeroOrderHoldKernel {
- public:
-  ZeroOrderHoldKernel(const ClosedLoop& loop, const Measurement& measurement,
-                      const InitialConditions& initial, double step)
-      : loop_(loop),
-        measurement_(measurement),
-        every_(loop.parameters().sampling.period_steps(step)),
-        kernel_(sampled_controller_parameters(loop.parameters(), step)) {
-    kernel_.reset(initial.eta_hat, initial.nu_hat);
-  }
-
-  void sample(std::int64_t k, double t, ClosedLoopState& x) {
-    if (k % every_ != 0) return;
-    TimeSignals signals;
-    loop_.time_signals(t, signals);
-    const SampledControllerResult& r =
-        kernel_.update(t, measurement_.position(x), signals.reference);
-    x.controller() = kernel_.state().x;
-    held_.tau = r.tau;
-    held_.command = r.command;
-    held_.sliding_variable = r.sliding_variable;
-    held_.allocation_iterations = r.allocation_iterations;
-    held_.allocation_converged = r.allocation_converged;
-  }
-  void rhs(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
-           ClosedLoopOutputs& out) const {
-    loop_.plant_derivative(signals, x, held_.command, dx);
-    out = held_;
-    out.reference = signals.reference.value;
-  }
-  void final_outputs(const TimeSignals& signals, const ClosedLoopState&,
-                     ClosedLoopOutputs& out) const {
-    out = held_;
-    out.reference = signals.reference.value;
-  }
-
- private:
-  const ClosedLoop& loop_;
-  const Measurement& measurement_;
-  std::int64_t every_;
-  SampledController kernel_;
-  ClosedLoopOutputs held_;
-};
-
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink, bool compiled) {
   Measurement measurement(loop, settings.step);
-  if (loop.parameters().sampling.sampled()) {
-    ZeroOrderHoldKernel controller(loop, measurement, initial, settings.step);
-    return detail::simulation_loop(loop, measurement, controller, initial, settings, sink);
-  }
-  if (compiled && measurement.ideal()) {
-    // The paper's presets on five thrusters (the paper) and on eight (the BlueROV2 Heavy), in
-    // bodies compiled for them (simulation_loop.hpp).
+  if (compiled && loop.configuration().compiled) {
+    // The body compiled for the loop's configuration (simulation_loop.hpp), in the translation
+    // unit of its thruster bucket.
     SimulationResult result;
-    const int n = loop.thrusters().count();
-    if (n == 5 &&
-        detail::run_compiled_presets<5>(loop, measurement, initial, settings, sink, result)) {
-      return result;
-    }
-    if (n == 8 &&
-        detail::run_compiled_presets<8>(loop, measurement, initial, settings, sink, result)) {
-      return result;
-    }
+    bool ran = false;
+    detail::with_thruster_bucket(loop.configuration().thruster_bucket, [&]<int Bucket>() {
+      ran = detail::run_compiled<Bucket>(loop, measurement, initial, settings, sink, result);
+    });
+    if (ran) return result;
+  }
+  if (loop.parameters().sampling.sampled()) {
+    detail::ZeroOrderHoldKernel<0> controller(loop, measurement, initial, settings.step);
+    return detail::simulation_loop(loop, measurement, controller, initial, settings, sink);
   }
   return detail::run_continuous<RunTime>(loop, measurement, initial, settings, sink);
 }

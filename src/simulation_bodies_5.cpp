@@ -1,8 +1,8 @@
-// The simulation loop compiled for the paper's three presets on 5 thrusters (the paper's vehicle,
-// Table I): a translation unit of its own (simulation_loop.hpp says why).
+// The simulation loops compiled for 5 thrusters (the paper's vehicle, Table I): every law form,
+// allocation and sensor of run_compiled, a translation unit of its own (simulation_loop.hpp says
+// why).
 #include "simulation_loop.hpp"
 
-template bool rovsmc::detail::run_compiled_presets<5>(const ClosedLoop&, Measurement&,
-                                                      const InitialConditions&,
-                                                      const SimulationSettings&, LogSink*,
-                                                      SimulationResult&);
+namespace rovsmc::detail {
+ROVSMC_BODIES_OF_BUCKET(, 5)
+}  // namespace rovsmc::detail

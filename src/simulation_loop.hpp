@@ -1,12 +1,14 @@
 // The simulation loop of simulate() (simulation.cpp), private to the library: the RK4 loop over
 // the time grid with the metrics, the log and the fault check, for a continuous controller
 // (the paper's) or the sampled-data kernel. A template, so that each body of the right-hand
-// side compiled for a configuration (compiled_configuration.hpp) gets its own loop: one
-// translation unit per thruster count (simulation_bodies_5.cpp, simulation_bodies_8.cpp), since
-// GCC's inlining budget is per translation unit and six loops in one left some of the paper's
-// inlined calls out of line (+140 instructions per step, docs/performance.md).
+// side compiled for a configuration (compiled_configuration.hpp) gets its own loop, through one
+// dispatch (run_compiled) from the loop's Configuration to its Compiled<...>: one translation
+// unit per thruster bucket (simulation_bodies_4.cpp ... _12.cpp), since GCC's inlining budget is
+// per translation unit and too many loops in one left some of the paper's inlined calls out of
+// line (+140 instructions per step, docs/performance.md).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -17,13 +19,14 @@
 #include "rovsmc/metrics.hpp"
 #include "rovsmc/packet.hpp"
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/sensor.hpp"
 #include "rovsmc/simulation.hpp"
 
 namespace rovsmc::detail {
 
 // First component that is non-finite or beyond the limit, or -1. NaN fails `<`.
-inline int first_fault(const ClosedLoopState& x, double limit) {
+[[gnu::always_inline]] inline int first_fault(const ClosedLoopState& x, double limit) {
   // One packet test per four components first; the search only runs on a fault.
   static_assert(kStateSize % 4 == 0);
   const packet::Real4 bound = packet::broadcast(limit);
@@ -54,9 +57,21 @@ class Measurement {
   bool ideal() const { return ideal_; }
   // Before plant step k, with the true state at t = k h.
   void step(std::int64_t k, const ClosedLoopState& x) {
-    if (ideal_) return;
+    // The sensor acts on the steps that take a sample (k = j P) or deliver one (k = j P + L)
+    // only; on the others PositionSensor::step changes nothing, and is not called.
+    if (ideal_ || k < next_event_) return;
     sensor_.step(k, x.eta());
-    held_ = PositionMeasurement::of(sensor_.measurement());
+    const SensorTiming& timing = sensor_.timing();
+    const std::int64_t p = timing.period_steps;
+    const std::int64_t l = timing.latency_steps;
+    const std::int64_t next_sample = (k / p + 1) * p;
+    const std::int64_t next_delivery = k < l ? l : ((k - l) / p + 1) * p + l;
+    next_event_ = std::min(next_sample, next_delivery);
+    // The reading changes with a delivery only: its heading's cosine and sine once per delivery.
+    if (sensor_.delivered_sample() != held_sample_) {
+      held_sample_ = sensor_.delivered_sample();
+      held_ = PositionMeasurement::of(sensor_.measurement());
+    }
   }
   const PositionMeasurement& held() const { return held_; }
   Vec4 position(const ClosedLoopState& x) const { return ideal_ ? Vec4(x.eta()) : held_.eta; }
@@ -67,23 +82,44 @@ class Measurement {
   bool ideal_;
   PositionSensor sensor_;
   PositionMeasurement held_;
+  std::int64_t held_sample_ = -2;  // the sample held_ holds (-1: none delivered yet)
+  std::int64_t next_event_ = 0;    // the next step that samples or delivers
 };
 
 // The paper's: the controller is part of the ODE, evaluated in every RK4 stage. With a
-// Known<...> Config (compiled_configuration.hpp) the loop satisfies and the ideal sensor, the
+// Compiled<...> Config (compiled_configuration.hpp) of the loop's configuration(), the
 // right-hand side's body compiled for it.
 template <class Config>
 class ContinuousController {
  public:
   ContinuousController(const ClosedLoop& loop, const Measurement& measurement)
       : loop_(loop), measurement_(measurement) {}
+  /// The body this controller runs (SimulationResult::body): Config's switches.
+  Configuration body() const {
+    Configuration c = loop_.configuration();
+    c.compiled = Config::kKnown;
+    if constexpr (Config::kKnown) {
+      c.sampled = false;
+      c.form = Config::kForm;
+      c.allocation = Config::kAllocation;
+      c.thruster_bucket = Config::kThrusters;
+      c.sensor = Config::kSensor;
+    }
+    return c;
+  }
   void sample(std::int64_t, double, ClosedLoopState&) {}
   [[gnu::always_inline]] void rhs(const TimeSignals& signals, const ClosedLoopState& x,
                                   ClosedLoopState& dx, ClosedLoopOutputs& out) const {
-    if (Config::kKnown || measurement_.ideal()) {
-      loop_.derivative_inline<Config>(signals, x, dx, out);
+    if constexpr (!Config::kKnown) {
+      if (measurement_.ideal()) {
+        loop_.derivative_inline(signals, x, dx, out);
+      } else {
+        loop_.derivative(signals, x, measurement_.held(), dx, out);
+      }
+    } else if constexpr (Config::kSensor) {
+      loop_.derivative_inline<Config>(signals, x, measurement_.held(), dx, out);
     } else {
-      loop_.derivative(signals, x, measurement_.held(), dx, out);
+      loop_.derivative_inline<Config>(signals, x, dx, out);
     }
   }
   void final_outputs(const TimeSignals& signals, const ClosedLoopState& x,
@@ -97,6 +133,68 @@ class ContinuousController {
   const Measurement& measurement_;
 };
 
+// The kernel of sampled_controller.hpp, updated every `every` steps on the position measured at
+// that instant; between samples its command is held (zero-order hold) and only the plant moves,
+// with the thrusters of the bucket `Bucket` (0: read at run time).
+template <int Bucket>
+class ZeroOrderHoldKernel {
+  struct Plant {  // the plant's one switch, its thruster bucket
+    static constexpr int kThrusters = Bucket;
+  };
+
+ public:
+  ZeroOrderHoldKernel(const ClosedLoop& loop, const Measurement& measurement,
+                      const InitialConditions& initial, double step)
+      : loop_(loop),
+        measurement_(measurement),
+        every_(loop.parameters().sampling.period_steps(step)),
+        kernel_(sampled_controller_parameters(loop.parameters(), step)) {
+    kernel_.reset(initial.eta_hat, initial.nu_hat);
+  }
+  Configuration body() const {
+    Configuration c = loop_.configuration();
+    c.compiled = Bucket > 0;
+    if (Bucket > 0) c.thruster_bucket = Bucket;
+    return c;
+  }
+
+  void sample(std::int64_t k, double t, ClosedLoopState& x) {
+    if (k % every_ != 0) return;
+    TimeSignals signals;
+    loop_.time_signals(t, signals);
+    const SampledControllerResult& r =
+        kernel_.update(t, measurement_.position(x), signals.reference);
+    x.controller() = kernel_.state().x;
+    held_.tau = r.tau;
+    held_.command = r.command;
+    held_.sliding_variable = r.sliding_variable;
+    held_.allocation_iterations = r.allocation_iterations;
+    held_.allocation_converged = r.allocation_converged;
+  }
+  [[gnu::always_inline]] void rhs(const TimeSignals& signals, const ClosedLoopState& x,
+                                  ClosedLoopState& dx, ClosedLoopOutputs& out) const {
+    if constexpr (Bucket > 0) {
+      loop_.plant_derivative_inline<Plant>(signals, x, held_.command, dx);
+    } else {
+      loop_.plant_derivative(signals, x, held_.command, dx);
+    }
+    out = held_;
+    out.reference = signals.reference.value;
+  }
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState&,
+                     ClosedLoopOutputs& out) const {
+    out = held_;
+    out.reference = signals.reference.value;
+  }
+
+ private:
+  const ClosedLoop& loop_;
+  const Measurement& measurement_;
+  std::int64_t every_;
+  SampledController kernel_;
+  ClosedLoopOutputs held_;
+};
+
 template <class Controller>
 SimulationResult simulation_loop(const ClosedLoop& loop, Measurement& measurement,
                                  Controller& controller, const InitialConditions& initial,
@@ -107,6 +205,7 @@ SimulationResult simulation_loop(const ClosedLoop& loop, Measurement& measuremen
   const TimeGrid grid(h);
 
   SimulationResult result;
+  result.body = controller.body();
   MetricsAccumulator metrics(loop.thrusters(), settings.settling_time, settings.convergence_band,
                              settings.observer_convergence_band, settings.allocation_metrics);
   // The state at t_k and at t_k+1, alternating: the step writes the new state into the other
@@ -188,46 +287,40 @@ SimulationResult run_continuous(const ClosedLoop& loop, Measurement& measurement
   return simulation_loop(loop, measurement, controller, initial, settings, sink);
 }
 
-// Compiled bodies: a list of Known<...> configurations and the run in the first one a loop
-// satisfies. Instantiated in simulation_bodies.cpp, one translation unit per list.
-template <class... Configs>
-struct CompiledBodies {};
-
-template <class... Configs>
-bool run_compiled(CompiledBodies<Configs...>, const ClosedLoop& loop, Measurement& measurement,
+/// The run of `loop` in the body compiled for its configuration() (which has the thruster
+/// bucket `Bucket` and is compiled()), into `result`; false when no body covers it.
+/// Instantiated once per bucket, each in its own translation unit (simulation_bodies_N.cpp),
+/// and nowhere else (extern below).
+template <int Bucket>
+bool run_compiled(const ClosedLoop& loop, Measurement& measurement,
                   const InitialConditions& initial, const SimulationSettings& settings,
                   LogSink* sink, SimulationResult& result) {
-  const auto attempt = [&]<class Config>() {
-    if (!loop.satisfies<Config>()) return false;
-    result = run_continuous<Config>(loop, measurement, initial, settings, sink);
+  const Configuration& c = loop.configuration();
+  if (!c.compiled || c.thruster_bucket != Bucket) return false;
+  if (c.sampled) {
+    ZeroOrderHoldKernel<Bucket> controller(loop, measurement, initial, settings.step);
+    result = simulation_loop(loop, measurement, controller, initial, settings, sink);
     return true;
-  };
-  return (attempt.template operator()<Configs>() || ...);
+  }
+  using enum AllocationMethod;
+  return with_constant<LawForm::antsmc, LawForm::ntsmc, LawForm::smc>(c.form, [&]<LawForm Form>() {
+    with_constant<pseudoinverse, wls>(c.allocation, [&]<AllocationMethod Allocation>() {
+      with_constant<false, true>(c.sensor, [&]<bool Sensor>() {
+        result = run_continuous<Compiled<Form, Allocation, Bucket, Sensor>>(
+            loop, measurement, initial, settings, sink);
+      });
+    });
+  });
 }
 
-/// The paper's three presets (Table II; the observer's gamma2 adapts with the ASMO of ANTSMC
-/// only) on `Thrusters` thrusters: the bodies simulate() has compiled.
-template <int Thrusters>
-using PresetBodies = CompiledBodies<Known<LawForm::antsmc, Thrusters, true, true>,
-                                    Known<LawForm::ntsmc, Thrusters, false, false>,
-                                    Known<LawForm::smc, Thrusters, false, false>>;
-
-/// The run of `loop` in the body of PresetBodies<Thrusters> that it satisfies, into `result`;
-/// false when it satisfies none. Instantiated for 5 (the paper's vehicle;
-/// simulation_bodies_5.cpp) and 8 (the BlueROV2 Heavy; simulation_bodies_8.cpp), one translation
-/// unit each, and nowhere else (extern below).
-template <int Thrusters>
-bool run_compiled_presets(const ClosedLoop& loop, Measurement& measurement,
-                          const InitialConditions& initial, const SimulationSettings& settings,
-                          LogSink* sink, SimulationResult& result) {
-  return run_compiled(PresetBodies<Thrusters>{}, loop, measurement, initial, settings, sink,
-                      result);
-}
-extern template bool run_compiled_presets<5>(const ClosedLoop&, Measurement&,
-                                             const InitialConditions&, const SimulationSettings&,
-                                             LogSink*, SimulationResult&);
-extern template bool run_compiled_presets<8>(const ClosedLoop&, Measurement&,
-                                             const InitialConditions&, const SimulationSettings&,
-                                             LogSink*, SimulationResult&);
+#define ROVSMC_BODIES_OF_BUCKET(EXTERN, BUCKET)                                                  \
+  EXTERN template bool run_compiled<BUCKET>(const ClosedLoop&, Measurement&,                     \
+                                            const InitialConditions&, const SimulationSettings&, \
+                                            LogSink*, SimulationResult&);
+ROVSMC_BODIES_OF_BUCKET(extern, 4)
+ROVSMC_BODIES_OF_BUCKET(extern, 5)
+ROVSMC_BODIES_OF_BUCKET(extern, 6)
+ROVSMC_BODIES_OF_BUCKET(extern, 8)
+ROVSMC_BODIES_OF_BUCKET(extern, 12)
 
 }  // namespace rovsmc::detail

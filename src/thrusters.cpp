@@ -242,6 +242,7 @@ std::optional<LayoutProblem> layout_problem(const ThrusterParameters& p) {
 Thrusters::Thrusters(const ThrusterParameters& p)
     : parameters_(p),
       count_(p.layout.empty() ? 5 : static_cast<int>(p.layout.size())),
+      bucket_(thruster_bucket(count_)),
       b_(AllocationMatrix::Zero()),
       lower_(ThrustVector::Constant(-std::numeric_limits<double>::infinity())),
       upper_(ThrustVector::Constant(std::numeric_limits<double>::infinity())),

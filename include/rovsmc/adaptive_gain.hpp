@@ -6,6 +6,9 @@
 // so the observer and the control law read the same value in both cases.
 #pragma once
 
+#include <cstdint>
+
+#include "rovsmc/packet.hpp"
 #include "rovsmc/types.hpp"
 
 namespace rovsmc {
@@ -24,16 +27,15 @@ struct GainLaw {
     return {true, initial, rate, leakage};
   }
 
-  /// d/dt of the gain, given its current value and the signal s that drives it. `Adaptive`:
-  /// -1 reads `adaptive`; 0 or 1 states it at compile time (compiled_configuration.hpp).
-  template <int Adaptive = -1>
-  Vec4 derivative(const Vec4& gain, const Vec4& s) const {
-    if constexpr (Adaptive == 0) {
-      return Vec4::Zero();
-    } else {
-      if (Adaptive < 0 && !adaptive) return Vec4::Zero();
-      return rate.cwiseProduct(s.cwiseAbs() - leakage.cwiseProduct(gain));
-    }
+  /// d/dt of the gain, given its current value and the signal s that drives it. Without a
+  /// branch: a fixed gain's rate p (-eps k_hat + |s|) is masked to +0, bit for bit the zero of
+  /// a gain that does not move, whatever s (a non-finite s included).
+  [[gnu::always_inline]] Vec4 derivative(const Vec4& gain, const Vec4& s) const {
+    const packet::Real4 rate_of_change =
+        packet::load(rate) *
+        (packet::abs(packet::load(s)) - packet::load(leakage) * packet::load(gain));
+    const packet::Mask4 moves = packet::Mask4{} - static_cast<std::int64_t>(adaptive);
+    return packet::to_vec4(packet::select(moves, rate_of_change, packet::broadcast(0.0)));
   }
 };
 

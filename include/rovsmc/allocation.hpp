@@ -114,8 +114,7 @@ class Allocator {
     if (parameters_.method == AllocationMethod::pseudoinverse) [[likely]] {
       return pseudoinverse(tau);
     }
-    AllocationWorkingSet set = pseudoinverse_set(tau);
-    return solve_wls(tau, set);
+    return cold_wls(tau);
   }
   /// The same, wls warm-started from `working_set`, which is updated to the final working set
   /// (explicit state: a caller keeps it from one solve to the next); pseudoinverse leaves it
@@ -133,6 +132,21 @@ class Allocator {
   ThrustVector pseudoinverse_command(const Vec4& tau) const noexcept {
     return (b_pinv_ * tau).cwiseMax(lower_).cwiseMin(upper_);
   }
+  /// The same into `command`, over the leading `Rows` rows (a multiple of 4, at least the
+  /// thruster count; the rows past them are zero): the same bits.
+  template <int Rows>
+  [[gnu::always_inline]] void pseudoinverse_command(const Vec4& tau,
+                                                    ThrustVector& command) const noexcept {
+    static_assert(Rows % 4 == 0 && Rows <= kMaxThrusters);
+    if constexpr (Rows == kMaxThrusters) {
+      command = pseudoinverse_command(tau);
+    } else {
+      command.head<Rows>() = (b_pinv_.topRows<Rows>() * tau)
+                                 .cwiseMax(lower_.head<Rows>())
+                                 .cwiseMin(upper_.head<Rows>());
+      command.tail<kMaxThrusters - Rows>().setZero();
+    }
+  }
 
   /// The limits clamp(B+ tau) hits, as a working set.
   AllocationWorkingSet pseudoinverse_set(const Vec4& tau) const noexcept;
@@ -144,6 +158,11 @@ class Allocator {
     return r;
   }
   AllocationResult solve_wls(const Vec4& tau, AllocationWorkingSet& working_set) const noexcept;
+  // wls from the working set of pseudoinverse_set(tau), B+ tau computed once for both.
+  AllocationResult cold_wls(const Vec4& tau) const noexcept;
+  // The active set from `working_set` with the clamped B+ tau `start`.
+  AllocationResult active_set(const Vec4& tau, AllocationWorkingSet& working_set,
+                              const ThrustVector& start) const noexcept;
 
   AllocationParameters parameters_;
   int count_;
@@ -153,6 +172,7 @@ class Allocator {
   ThrustVector upper_;
   AllocationMatrix weighted_b_;  // W_tau B
   ThrustVector regularization_;  // sqrt(gamma) W_f
+  double weight_max_ = 0.0;      // the largest |W_tau B| and sqrt(gamma) W_f, for the tolerance
 };
 
 }  // namespace rovsmc

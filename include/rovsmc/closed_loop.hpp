@@ -196,29 +196,23 @@ class ClosedLoop {
   void derivative(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
                   ClosedLoopOutputs& outputs) const;
   /// The same function, defined in this header so that a loop inlines it (simulate() does:
-  /// no call, prologue and register spills four times per RK4 step). With a Known<...>
-  /// `Config` (compiled_configuration.hpp) that satisfies() holds for, the body compiled for
-  /// it: the same numbers, bit for bit.
+  /// no call, prologue and register spills four times per RK4 step). With a Compiled<...>
+  /// `Config` (compiled_configuration.hpp) of configuration(), the body compiled for it: the
+  /// same numbers, bit for bit.
   template <class Config = RunTime>
   [[gnu::always_inline]] void derivative_inline(const TimeSignals& signals,
                                                 const ClosedLoopState& x, ClosedLoopState& dx,
                                                 ClosedLoopOutputs& outputs) const;
-  /// Whether `Config`'s facts hold for this loop: always for RunTime; for Known<...>, its law
-  /// form, thruster count and adaptive gains, closed loop, clamp(B+ tau) allocation and no
-  /// boundary layer.
-  template <class Config>
-  bool satisfies() const {
-    if constexpr (!Config::kKnown) {
-      return true;
-    } else {
-      const ControllerParameters& c = parameters_.controller;
-      return !c.open_loop.enabled && control_law().form() == Config::kForm &&
-             !control_law().has_boundary_layer() && thrusters_.count() == Config::kThrusters &&
-             thrusters_.allocator().parameters().method == AllocationMethod::pseudoinverse &&
-             c.law.gain.adaptive == (Config::kAdaptiveGain == 1) &&
-             c.observer.gamma2.adaptive == (Config::kAdaptiveGamma2 == 1);
-    }
-  }
+  /// The same with the position the controller sees given (below), inline.
+  template <class Config = RunTime>
+  [[gnu::always_inline]] void derivative_inline(const TimeSignals& signals,
+                                                const ClosedLoopState& x,
+                                                const PositionMeasurement& measured,
+                                                ClosedLoopState& dx,
+                                                ClosedLoopOutputs& outputs) const;
+  /// The switches of this loop's configuration (compiled_configuration.hpp), computed once at
+  /// construction: the body simulate() runs it in.
+  const Configuration& configuration() const { return configuration_; }
   /// The same with the position the controller sees given: `measured` instead of the true
   /// eta (the sensor hook; the overloads above pass the true eta exactly). The plant keeps
   /// the true heading; the observer and the law use the measured one.
@@ -231,6 +225,16 @@ class ClosedLoop {
   /// samples. The same plant equations as derivative(), bit for bit.
   void plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
                         const ThrustVector& command, ClosedLoopState& dx) const;
+  /// The same, inline, with the thruster bucket of `Config` (compiled_configuration.hpp).
+  template <class Config = RunTime>
+  [[gnu::always_inline]] void plant_derivative_inline(const TimeSignals& signals,
+                                                      const ClosedLoopState& x,
+                                                      const ThrustVector& command,
+                                                      ClosedLoopState& dx) const {
+    const CosSin j = heading_cos_sin(x.eta()[3]);
+    plant_derivative<Config>(signals, x, j.cos, j.sin, command, dx);
+    dx.controller().setZero();
+  }
 
  private:
   ClosedLoopParameters parameters_;
@@ -240,6 +244,7 @@ class ClosedLoop {
   OutputFeedbackLaw controller_;
   SineSignal reference_;
   SineSignal disturbance_;
+  Configuration configuration_;
   template <class Config = RunTime>
   [[gnu::always_inline]] void derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                          double cos_psi, double sin_psi,
@@ -296,6 +301,14 @@ inline void ClosedLoop::derivative_inline(const TimeSignals& signals, const Clos
   // measured heading's cosine and sine are the plant's.
   const CosSin j = heading_cos_sin(x.eta()[3]);
   derivative<Config>(signals, x, j.cos, j.sin, PositionMeasurement{x.eta(), j.cos, j.sin}, dx, out);
+}
+
+template <class Config>
+inline void ClosedLoop::derivative_inline(const TimeSignals& signals, const ClosedLoopState& x,
+                                          const PositionMeasurement& measured, ClosedLoopState& dx,
+                                          ClosedLoopOutputs& out) const {
+  const CosSin j = heading_cos_sin(x.eta()[3]);
+  derivative<Config>(signals, x, j.cos, j.sin, measured, dx, out);
 }
 
 }  // namespace rovsmc

@@ -62,8 +62,8 @@ class ControlLaw {
   /// (Inline: it runs in every RK4 stage, and the paper's three presets each take a body
   /// compiled for their exponents; see evaluate_as.)
   /// `out` is a ControlOutput or anything with its four fields (no zeroing to pay for).
-  /// `Config` (compiled_configuration.hpp): with Known<...>, the body of its form, without a
-  /// boundary layer (the caller has checked both: ClosedLoop::satisfies).
+  /// `Config` (compiled_configuration.hpp): with Compiled<...>, the body of its form (the
+  /// caller has checked it: ClosedLoop::configuration).
   template <class Config = RunTime, class Output = ControlOutput>
   [[gnu::always_inline]] void evaluate(const Vec4& eta_hat, const Vec4& nu_hat, double cos_psi,
                                        double sin_psi, const SignalSample& reference,
@@ -204,12 +204,14 @@ inline void ControlLaw::evaluate_as(const Vec4& eta_hat, const Vec4& nu_hat, dou
   const Real4 surface = e1 + packet::load(p.beta) * e2_alpha;
   // k2 sig(s)^phi, the power reaching term of eq. (41).
   const Real4 power = power_term<PhiSevenths>(surface);
-  // The switching term: sgn(s), or sat(s / Delta) where a boundary layer is set (eq. 65).
+  // The switching term: sgn(s), or sat(s / Delta) where a boundary layer is set (eq. 65): a
+  // run-time value in every body, behind one predicted branch (cheaper than the select of
+  // both: 91 instructions per ANTSMC step), 1 / Delta > 0 on the DOF that have one.
   Real4 switching = packet::sgn(surface);
-  if (!Config::kKnown && boundary_layer_) {
+  if (boundary_layer_) {
+    const Real4 inverse = packet::load(boundary_layer_inverse_);
     switching =
-        packet::select(packet::load(p.boundary_layer) > packet::broadcast(0.0),
-                       packet::sat(surface * packet::load(boundary_layer_inverse_)), switching);
+        packet::select(inverse > packet::broadcast(0.0), packet::sat(surface * inverse), switching);
   }
   // The reaching terms (k1 s + k2 sig(s)^phi + sig(e2)^(2-alpha)) / (beta alpha) + K switch(s).
   const Real4 reaching = (packet::load(p.k1) * surface + power + e2_two_minus_alpha) *

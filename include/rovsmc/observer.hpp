@@ -13,7 +13,6 @@
 #pragma once
 
 #include "rovsmc/adaptive_gain.hpp"
-#include "rovsmc/compiled_configuration.hpp"
 #include "rovsmc/types.hpp"
 #include "rovsmc/vehicle.hpp"
 
@@ -67,12 +66,10 @@ class Observer {
                rate);
   }
   /// The same with terms(state, cos_psi, sin_psi) given (the control law at the same state and
-  /// heading has them: ControlOutput::bias_forces and earth_velocity). `Config`: whether
-  /// gamma2 adapts, if known at compile time (compiled_configuration.hpp).
-  template <class Config = RunTime>
-  void derivative(const ObserverState& state, const Vec4& eta_measured, double cos_psi,
-                  double sin_psi, const Vec4& tau_obs, const ObserverTerms& terms,
-                  ObserverState& rate) const {
+  /// heading has them: ControlOutput::bias_forces and earth_velocity).
+  [[gnu::always_inline]] void derivative(const ObserverState& state, const Vec4& eta_measured,
+                                         double cos_psi, double sin_psi, const Vec4& tau_obs,
+                                         const ObserverTerms& terms, ObserverState& rate) const {
     const double c = cos_psi;
     const double s = sin_psi;
     // Position injection gamma1 sgn(eta - eta_hat), earth-fixed.
@@ -84,7 +81,7 @@ class Observer {
     const Vec4 velocity_injection =
         rotate_transposed(c, s, state.gamma2.cwiseProduct(sgn(state.z)));
     rate.nu_hat = model_.acceleration_from_bias(terms.bias_forces, velocity_injection + tau_obs);
-    rate.gamma2 = parameters_.gamma2.derivative<Config::kAdaptiveGamma2>(state.gamma2, state.z);
+    rate.gamma2 = parameters_.gamma2.derivative(state.gamma2, state.z);
   }
   /// C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0 and J(psi) nu_hat at `state`.
   ObserverTerms terms(const ObserverState& state, double cos_psi, double sin_psi) const {

@@ -131,8 +131,8 @@ class OutputFeedbackLaw {
   /// alike (docs/allocation.md, "Warm start", for why not from the previous working set).
   /// `observer_terms`, if given, receives the law's C0(nu_hat) nu_hat + D0(nu_hat) nu_hat + g0
   /// and J(psi) nu_hat (for ControllerInputs::observer_terms; untouched in open loop).
-  /// `Config`: what is known of the configuration at compile time (compiled_configuration.hpp;
-  /// the caller has checked Known<...> against it).
+  /// `Config`: what is known of the configuration at compile time (compiled_configuration.hpp:
+  /// a Compiled<...> of the loop's configuration(), or RunTime).
   template <class Config = RunTime, class State, class Output>
   [[gnu::always_inline]] void output(double t, const State& state, double cos_psi, double sin_psi,
                                      const SignalSample& reference, Output& out,
@@ -178,8 +178,8 @@ class OutputFeedbackLaw {
     const ObserverState o{state.eta_hat(), state.nu_hat(), state.filter(), state.gamma2()};
     ObserverState o_rate;
     if (in.observer_terms != nullptr) {
-      observer_.derivative<Config>(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,
-                                   in.observer_force, *in.observer_terms, o_rate);
+      observer_.derivative(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,
+                           in.observer_force, *in.observer_terms, o_rate);
     } else {
       observer_.derivative(o, in.measured.eta, in.measured.cos_psi, in.measured.sin_psi,
                            in.observer_force, o_rate);
@@ -188,8 +188,8 @@ class OutputFeedbackLaw {
     rate.nu_hat() = o_rate.nu_hat;
     rate.filter() = o_rate.z;
     rate.gamma2() = o_rate.gamma2;
-    rate.switching_gain() = parameters_.law.gain.derivative<Config::kAdaptiveGain>(
-        state.switching_gain(), in.sliding_variable);
+    rate.switching_gain() =
+        parameters_.law.gain.derivative(state.switching_gain(), in.sliding_variable);
   }
 
  private:
@@ -214,10 +214,15 @@ class OutputFeedbackLaw {
   template <class Config = RunTime, class Output>
   [[gnu::always_inline]] void allocate(const Vec4& tau, Output& out) const {
     const Allocator& allocator = thrusters_.allocator();
-    if (Config::kKnown || allocator.parameters().method == AllocationMethod::pseudoinverse)
+    if (Config::kKnown ? Config::kAllocation == AllocationMethod::pseudoinverse
+                       : allocator.parameters().method == AllocationMethod::pseudoinverse)
         [[likely]] {
       // The paper's clamp(B+ tau), straight into the output (no result to copy).
-      out.command = allocator.pseudoinverse_command(tau);
+      if constexpr (Config::kThrusters > 0) {
+        allocator.pseudoinverse_command<(Config::kThrusters + 3) / 4 * 4>(tau, out.command);
+      } else {
+        out.command = allocator.pseudoinverse_command(tau);
+      }
       out.allocation_iterations = 0;
       out.allocation_converged = true;
       return;

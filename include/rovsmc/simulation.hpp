@@ -73,6 +73,9 @@ struct SimulationResult {
   NumericalFault fault;      ///< set when !ok && !interrupted
   ClosedLoopState final_state;
   double final_time = 0.0;
+  /// The body of the right-hand side the run took (compiled_configuration.hpp): the switches
+  /// it was compiled for, or (compiled false) the general body with the loop's configuration.
+  Configuration body;
 };
 
 /// Runs the closed loop from `initial` over the settings' time grid. `sink` may be null.

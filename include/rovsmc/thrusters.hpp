@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rovsmc/allocation.hpp"
+#include "rovsmc/compiled_configuration.hpp"
 #include "rovsmc/types.hpp"
 
 namespace rovsmc {
@@ -106,24 +107,32 @@ class Thrusters {
     return ((f_cmd.array() >= upper_.array()) || (f_cmd.array() <= lower_.array())).any();
   }
 
-  /// Body force of the thrusters, tau = B f, over the count() columns in use: a fixed-size
-  /// product for the common counts (for the paper's five, the operations of a fixed 4 x 5 B).
-  /// `f` is a ThrustVector or the state's thrust block (no copy). `Count` > 0 states count()
-  /// at compile time (compiled_configuration.hpp); 0 reads it.
-  template <int Count = 0, class F>
+  /// Body force of the thrusters, tau = B f, over the leading columns of count()'s bucket
+  /// (compiled_configuration.hpp: thruster_bucket; the columns past count() are zero), a
+  /// fixed-size product: for the paper's five, the operations of a fixed 4 x 5 B. `f` is a
+  /// ThrustVector or the state's thrust block (no copy). `Bucket` > 0 states the bucket at
+  /// compile time; 0 reads it.
+  template <int Bucket = 0, class F>
   [[gnu::always_inline]] Vec4 body_force(const Eigen::MatrixBase<F>& f) const {
-    // (The counts the switch below has fixed sizes for: the same operations, so the same bits.)
-    static_assert(Count == 0 || Count == 5 || Count == 8);
-    if constexpr (Count > 0) return b_.leftCols<Count>() * f.template head<Count>();
-    switch (count_) {
-      case 5:  // the paper's vehicle
-        return b_.leftCols<5>() * f.template head<5>();
-      case 8:  // the BlueROV2 Heavy
-        return b_.leftCols<8>() * f.template head<8>();
-      default:
-        return b_.leftCols(count_) * f.head(count_);
+    if constexpr (Bucket > 0) {
+      return b_.leftCols<Bucket>() * f.template head<Bucket>();
+    } else {
+      switch (bucket_) {  // kThrusterBuckets
+        case 4:
+          return body_force<4>(f);
+        case 5:  // the paper's vehicle
+          return body_force<5>(f);
+        case 6:
+          return body_force<6>(f);
+        case 8:  // the BlueROV2 Heavy
+          return body_force<8>(f);
+        default:
+          return body_force<12>(f);
+      }
     }
   }
+  /// thruster_bucket(count()).
+  int bucket() const { return bucket_; }
   /// f_dot = (f_cmd - f) / T_thr, each thruster with its own T_thr.
   ThrustVector lag_derivative(const ThrustVector& f, const ThrustVector& f_cmd) const {
     ThrustVector rate;
@@ -131,10 +140,11 @@ class Thrusters {
     return rate;
   }
   /// The same into `rate` (a ThrustVector or the state's thrust block); `f` likewise. Up to 8
-  /// thrusters, on the leading 8 entries only (the rest zero). `Count` as for body_force.
-  template <int Count = 0, class F, class Rate>
-  void lag_derivative(const Eigen::MatrixBase<F>& f, const ThrustVector& f_cmd, Rate&& rate) const {
-    if (Count > kNarrow || (Count == 0 && count_ > kNarrow)) {
+  /// thrusters, on the leading 8 entries only (the rest zero). `Bucket` as for body_force.
+  template <int Bucket = 0, class F, class Rate>
+  [[gnu::always_inline]] void lag_derivative(const Eigen::MatrixBase<F>& f,
+                                             const ThrustVector& f_cmd, Rate&& rate) const {
+    if (Bucket > kNarrow || (Bucket == 0 && count_ > kNarrow)) {
       rate = (f_cmd - f).cwiseProduct(inverse_time_constant_);
       return;
     }
@@ -149,6 +159,7 @@ class Thrusters {
   static constexpr int kNarrow = 8;
   ThrusterParameters parameters_;  // a copy allocates only for an explicit layout
   int count_;
+  int bucket_;  // thruster_bucket(count_)
   AllocationMatrix b_;
   AllocationInverse b_pinv_;
   ThrustVector lower_;

@@ -56,7 +56,7 @@ class VehicleModel {
   /// M1 = m - Y_vdot, M2 = m - X_udot. On the four lanes: ((-M1, M2, 0, M1) (v, u, 0, v))
   /// (r, r, 0, u) minus ((0, 0, 0, M2) (0, 0, 0, u)) (0, 0, 0, v), the scalar formula's
   /// products in its order in each lane (x - (+0) is x, and 0 0 0 - 0 0 0 is +0).
-  Vec4 coriolis_times(const Vec4& nu) const {
+  [[gnu::always_inline]] Vec4 coriolis_times(const Vec4& nu) const {
     using packet::Real4;
     const Real4 p = packet::load(nu);
     const Real4 zero = packet::broadcast(0.0);
@@ -71,7 +71,7 @@ class VehicleModel {
 
   /// Diagonal of D(nu) = -diag(X_u + X_u|u| |u|, ...), eq. (5). **Erratum**: |u| and the minus
   /// sign, so that D > 0 with Table I's negative derivatives (Property 1).
-  Vec4 damping(const Vec4& nu) const {
+  [[gnu::always_inline]] Vec4 damping(const Vec4& nu) const {
     return -(linear_damping_ + quadratic_damping_.cwiseProduct(nu.cwiseAbs()));
   }
   Mat4 damping_matrix(const Vec4& nu) const { return damping(nu).asDiagonal(); }
@@ -80,21 +80,23 @@ class VehicleModel {
   const Vec4& restoring() const { return restoring_; }
 
   /// C(nu) nu + D(nu) nu + g: every term of the body-frame equation except inertia and input.
-  Vec4 bias_forces(const Vec4& nu) const {
+  [[gnu::always_inline]] Vec4 bias_forces(const Vec4& nu) const {
     return coriolis_times(nu) + damping(nu).cwiseProduct(nu) + restoring_;
   }
 
   /// nu_dot = M^-1 (tau_body - C(nu) nu - D(nu) nu - g), with tau_body every applied force.
-  Vec4 acceleration(const Vec4& nu, const Vec4& tau_body) const {
+  [[gnu::always_inline]] Vec4 acceleration(const Vec4& nu, const Vec4& tau_body) const {
     return acceleration_from_bias(bias_forces(nu), tau_body);
   }
   /// The same with bias = bias_forces(nu) already at hand.
-  Vec4 acceleration_from_bias(const Vec4& bias, const Vec4& tau_body) const {
+  [[gnu::always_inline]] Vec4 acceleration_from_bias(const Vec4& bias, const Vec4& tau_body) const {
     return inertia_inverse_.cwiseProduct(tau_body - bias);
   }
 
-  // The state-dependent terms above are inline: they are evaluated several times in every
-  // right-hand side, and a call between functions of the library is not inlined without LTO.
+  // The state-dependent terms above are inline, always: they are evaluated several times in
+  // every right-hand side, a call between functions of the library is not inlined without LTO,
+  // and a translation unit of many compiled bodies (simulation_loop.hpp) exhausts GCC's
+  // inlining budget.
 
  private:
   VehicleParameters parameters_;
