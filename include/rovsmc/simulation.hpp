@@ -92,7 +92,7 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
 
 namespace detail {
 /// simulate() with the right-hand side's general body (RunTime) for every configuration,
-/// where simulate() runs the paper's presets with bodies compiled for them
+/// where simulate() runs each loop in the body compiled for its configuration()
 /// (compiled_configuration.hpp): for the test that both give the same bits.
 SimulationResult simulate_run_time_body(const ClosedLoop& loop, const InitialConditions& initial,
                                         const SimulationSettings& settings,
