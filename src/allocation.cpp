@@ -130,8 +130,8 @@ struct ActiveSetData {
 // start.)
 template <int N>
 [[gnu::noinline]] AllocationResult active_set_of(const ActiveSetData& data, const Vec4& tau,
-                               AllocationWorkingSet& working_set,
-                               const ThrustVector& start) noexcept {
+                                                 AllocationWorkingSet& working_set,
+                                                 const ThrustVector& start) noexcept {
   AllocationResult r;
   constexpr int n = N;
   auto& bound = working_set.bound;
