@@ -122,8 +122,9 @@ configure_file(src/vehicles_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ve
 target_sources(rovsmc PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/vehicles_yaml.cpp)
 # The compiled bodies (src/simulation_loop.hpp): about a dozen simulation loops per translation
 # unit, which exhaust GCC's per-unit inlining budget (the paper's ANTSMC then measured 2,845
-# instructions per step instead of 2,355: docs/performance.md, "Fourth round"); GCC only.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+# instructions per step instead of 2,519: docs/performance.md, "Fourth round"); GCC only, and
+# not in a sanitizer build, where it costs compile time (56 -> 88 s a unit) and buys nothing.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT ROVSMC_SANITIZE)
   set_source_files_properties(
     src/simulation_bodies_4.cpp src/simulation_bodies_5.cpp src/simulation_bodies_6.cpp
     src/simulation_bodies_8.cpp src/simulation_bodies_12.cpp
