@@ -72,7 +72,10 @@ add_library(rovsmc
   src/random.cpp
   src/sampled_controller.cpp
   src/scenario_files.cpp
+  src/scenario_read_controllers.cpp
+  src/scenario_read_vehicle.cpp
   src/scenario_reader.cpp
+  src/scenario_relations.cpp
   src/scenario_set.cpp
   src/scenario_sanity.cpp
   src/scenario_tree.cpp

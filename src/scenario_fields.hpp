@@ -1,7 +1,7 @@
 // The scenario schema, internal (not installed): every parameter struct a scenario holds lists
 // its fields once here -- YAML key, unit, allowed range (with its message) and meaning; the
 // default is the struct's in-class default -- in the spirit of Drake's Serialize(Archive*).
-// One list drives reading (scenario_reader.cpp), writing (scenario_writer.cpp), the unknown-key
+// One list drives reading (scenario_reader.hpp), writing (scenario_writer.cpp), the unknown-key
 // did-you-mean, the checks of values built in C++ (RangeCheck: the kernel's validate(), the
 // sensor's sensor_problem(), the C API), the study's key lookup (study_spec.cpp), the typed
 // path setter of studies (scenario_set.cpp) and docs/scenario-keys.md (`rovsmc scenario --keys`).

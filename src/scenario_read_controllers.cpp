@@ -1,0 +1,204 @@
+// The scenario reader's controllers (scenario_reader.hpp): each named controller, its preset,
+// its observer and law fields, its sampling, its open-loop keys and its switching gains.
+#include <algorithm>
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rovsmc/presets.hpp"
+#include "rovsmc/scenario.hpp"
+#include "scenario_fields.hpp"
+#include "scenario_reader.hpp"
+#include "scenario_tree.hpp"
+
+namespace rovsmc::detail {
+
+namespace {
+
+constexpr std::array<std::string_view, 4> kPresets = {"antsmc", "ntsmc", "smc", "open_loop"};
+constexpr std::array<std::string_view, 5> kGainKeys = {
+    kGainAdaptive.key, kGainRate.key, kGainLeakage.key, kGainInitial.key, kGainValue.key};
+
+bool valid_controller_name(std::string_view name) {
+  if (name.empty()) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+}
+
+}  // namespace
+
+std::vector<NamedController> Reader::read_controllers(const Tree& node) {
+  expect_section(node, "controllers");
+  if (node.keys.empty()) {
+    fail(node.origin, "controllers", "no controller given",
+         "a map of one or more named controllers, e.g. {antsmc: {}, smc: {}}");
+  }
+  std::vector<NamedController> out;
+  for (std::size_t i = 0; i < node.keys.size(); ++i) {
+    out.push_back(read_controller(node.keys[i], node.children[i]));
+  }
+  return out;
+}
+
+// A controller: `preset`, the observer and law fields and the sampling fields.
+NamedController Reader::read_controller(const Key& key, const Tree& node) {
+  const std::string path = join("controllers", key.name);
+  if (!valid_controller_name(key.name)) {
+    fail(key.origin, path, "'" + key.name + "' is not a valid controller name",
+         "letters, digits, '_' and '-' (the name becomes part of file names)");
+  }
+  NamedController c;
+  c.name = key.name;
+  std::vector<std::string_view> keys{"preset", kOpenLoopTau.key, kOpenLoopThrust.key,
+                                     kOpenLoopStart.key};
+  for (std::string_view k : keys_of([&](auto& a) { fields(a, c.parameters); })) keys.push_back(k);
+  for (std::string_view k : keys_of([&](auto& a) { fields(a, c.sampling); })) keys.push_back(k);
+  check_keys(node, path, keys);
+
+  // Missing keys come from the preset: `preset:`, else the controller's own name. Without
+  // one, every key must be given; the first missing one is reported.
+  std::optional<ControllerParameters> base;
+  if (const Tree* p = node.find("preset")) {
+    base = preset(name_in(*p, path + ".preset", "preset", "a preset", kPresets));
+  } else {
+    base = preset(key.name);
+  }
+  const MissingKey no_default = [&](const std::string& missing) {
+    fail(key.origin, path,
+         "'" + key.name + "' is not a preset name and has no 'preset' key, so " + missing +
+             " has no default",
+         "preset: antsmc, ntsmc, smc or open_loop (or give every observer and law key)");
+  };
+  if (base) c.parameters = *base;
+  FieldReader parameters(*this, node, path, "", base ? nullptr : &no_default);
+  fields(parameters, c.parameters);
+
+  // Sampled-data controller (absent: continuous, as in the paper).
+  for (const Field* f : {&kSamplingSubsteps, &kSamplingIntegrator}) {
+    const Tree* n = node.find(f->key);
+    if (n != nullptr && node.find(kSamplingRate.key) == nullptr) {
+      const std::string k(f->key);
+      fail(n->origin, join(path, k),
+           k + " is given without rate_hz (a continuous controller has none)",
+           k + " only with rate_hz");
+    }
+  }
+  FieldReader sampling(*this, node, path, "", nullptr);
+  fields(sampling, c.sampling);
+  read_open_loop(node, path, c.parameters.open_loop);
+  return c;
+}
+
+// The open-loop keys: tau (per DOF) or thrust (a list, its length checked against the
+// thrusters in check_open_loop), and start_time; only with preset: open_loop.
+void Reader::read_open_loop(const Tree& node, const std::string& path, OpenLoopParameters& o) {
+  for (const Field* f : {&kOpenLoopTau, &kOpenLoopThrust, &kOpenLoopStart}) {
+    const Tree* n = node.find(f->key);
+    if (n != nullptr && !o.enabled) {
+      const std::string k(f->key);
+      fail(n->origin, join(path, k), k + " is an open-loop key", "preset: open_loop with " + k);
+    }
+  }
+  if (!o.enabled) return;
+  const Tree* tau = node.find(kOpenLoopTau.key);
+  const Tree* thrust = node.find(kOpenLoopThrust.key);
+  if (tau != nullptr && thrust != nullptr) {
+    fail(thrust->origin, join(path, "thrust"), "both tau and thrust are given",
+         "one of them: a body force tau (allocated) or the thruster commands thrust");
+  }
+  if (tau != nullptr) {
+    o.tau = vec4(*tau, join(path, "tau"), kOpenLoopTau.rule);
+    o.direct_thrust = false;
+  }
+  if (thrust != nullptr) {
+    const std::string p = join(path, "thrust");
+    if (thrust->kind != Tree::Kind::kList || thrust->children.empty() ||
+        thrust->children.size() > static_cast<std::size_t>(kMaxThrusters)) {
+      fail(thrust->origin, p,
+           "expected a list of one number per thruster, found " + describe(*thrust));
+    }
+    o.thrust.setZero();
+    o.thrust_count = static_cast<int>(thrust->children.size());
+    for (int i = 0; i < o.thrust_count; ++i) {
+      o.thrust[i] = number(thrust->children[static_cast<std::size_t>(i)],
+                           p + "[" + std::to_string(i) + "]", kOpenLoopThrust.rule);
+    }
+    o.direct_thrust = true;
+    origins[p] = thrust->origin;
+  }
+  if (const Tree* n = node.find(kOpenLoopStart.key)) {
+    o.start_time = number(*n, join(path, "start_time"), kOpenLoopStart.rule);
+  }
+}
+
+// A switching gain: a number or 4-list (fixed), or a map. In a map, `adaptive` defaults to the
+// preset's; an adaptive gain needs rate and leakage (from the map, or the preset's when the
+// preset's gain is adaptive too) and starts at `initial` (else the preset's adaptive initial
+// value, else 0 as in Table II); a fixed gain stays at `value` or `initial` (else the preset's
+// initial value), and ignores rate and leakage. `given` is null when the key is missing.
+GainLaw Reader::read_gain(const Tree* given, const std::string& path,
+                          const std::function<const GainLaw&(std::string_view)>& base) const {
+  if (given == nullptr) return base("");
+  const Tree& node = *given;
+  if (node.kind == Tree::Kind::kScalar || node.kind == Tree::Kind::kList) {
+    return GainLaw::fixed(vec4(node, path, kNonNegative));
+  }
+  if (node.kind != Tree::Kind::kMap) {
+    fail(node.origin, path,
+         "expected a fixed gain (a number or a list of 4) or a map {adaptive, rate, leakage, "
+         "initial}, found " +
+             describe(node));
+  }
+  check_keys(node, path, kGainKeys);
+  const Tree* adaptive_node = node.find("adaptive");
+  const bool adaptive =
+      adaptive_node ? boolean(*adaptive_node, path + ".adaptive") : base(".adaptive").adaptive;
+  const Tree* value = node.find("value");
+  const Tree* initial = node.find("initial");
+  const Tree* rate = node.find("rate");
+  const Tree* leakage = node.find("leakage");
+  if (!adaptive) {
+    if (value && initial) {
+      fail(value->origin, path + ".value", "a fixed gain takes 'value' or 'initial', not both");
+    }
+    // Rate and leakage do not apply to a fixed gain (adaptive: false switches adaptation off);
+    // they must still be well formed.
+    if (rate) vec4(*rate, path + ".rate", kAnyFinite);
+    if (leakage) vec4(*leakage, path + ".leakage", kAnyFinite);
+    if (value) return GainLaw::fixed(vec4(*value, path + ".value", kNonNegative));
+    if (initial) return GainLaw::fixed(vec4(*initial, path + ".initial", kNonNegative));
+    return GainLaw::fixed(base(".value").initial);
+  }
+  if (value) {
+    fail(value->origin, path + ".value",
+         "'value' is for a fixed gain; an adaptive gain starts at 'initial'");
+  }
+  const auto adaptive_base = [&](std::string_view key) -> const GainLaw* {
+    const GainLaw& b = base("." + std::string(key));
+    return b.adaptive ? &b : nullptr;
+  };
+  const auto required = [&](const Tree* n, std::string_view key, const Rule& rule) -> Vec4 {
+    if (n) return vec4(*n, path + "." + std::string(key), rule);
+    if (const GainLaw* b = adaptive_base(key)) return key == "rate" ? b->rate : b->leakage;
+    fail(node.origin, path,
+         "missing key '" + std::string(key) + "' (the preset's gain is fixed, so an adaptive " +
+             "gain needs rate and leakage)",
+         "rate > 0 and leakage > 0");
+  };
+  const Vec4 r = required(rate, "rate", kPositive);
+  const Vec4 eps = required(leakage, "leakage", kPositive);
+  Vec4 k0 = Vec4::Zero();
+  if (initial) {
+    k0 = vec4(*initial, path + ".initial", kNonNegative);
+  } else if (const GainLaw* b = adaptive_base("initial")) {
+    k0 = b->initial;
+  }
+  return GainLaw::adapted(r, eps, k0);
+}
+
+}  // namespace rovsmc::detail
