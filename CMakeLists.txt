@@ -90,7 +90,10 @@ add_library(rovsmc
   src/simulation_bodies_12.cpp
   src/study.cpp
   src/study_csv.cpp
+  src/study_key_lookup.cpp
+  src/study_overrides.cpp
   src/study_report.cpp
+  src/study_samples.cpp
   src/study_spec.cpp
   src/thrusters.cpp
   src/vehicle.cpp

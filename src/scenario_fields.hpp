@@ -3,8 +3,9 @@
 // default is the struct's in-class default -- in the spirit of Drake's Serialize(Archive*).
 // One list drives reading (scenario_reader.hpp), writing (scenario_writer.cpp), the unknown-key
 // did-you-mean, the checks of values built in C++ (RangeCheck: the kernel's validate(), the
-// sensor's sensor_problem(), the C API), the study's key lookup (study_spec.cpp), the typed
-// path setter of studies (scenario_set.cpp) and docs/scenario-keys.md (`rovsmc scenario --keys`).
+// sensor's sensor_problem(), the C API), the study's key lookup (study_key_lookup.cpp), the
+// typed path setter of studies (scenario_set.cpp) and docs/scenario-keys.md (`rovsmc scenario
+// --keys`).
 //
 // `fields(archive, parameters)` calls, in file order, one archive operation per field:
 //   number(Field, double&)            a scalar            per_dof(Field, Vec4&)  x, y, z, psi

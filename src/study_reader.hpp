@@ -12,7 +12,8 @@
 
 namespace rovsmc::detail {
 
-/// A key path of the base scenario (as for --set), found through the field lists.
+/// A key path of the base scenario (as for --set), found through the field lists
+/// (study_key_lookup.cpp).
 struct KeyLookup {
   std::string why;           ///< empty when found, else why not (with a did-you-mean)
   std::vector<double> base;  ///< 1 or 4 numbers (per DOF); empty when not numeric

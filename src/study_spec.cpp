@@ -1,8 +1,8 @@
-// The study specification: the study file read and validated (keys to vary and sweep, their
-// distributions, the success specification), and each sample's draws and overrides. The file
-// is read as the scenario's tree (scenario_tree.hpp: locations, input limits, numbers and
-// fractions, did-you-mean), and keys are looked up in the base scenario's field lists
-// (scenario_fields.hpp).
+// The study file read and validated (docs/studies.md): keys to vary and sweep, their
+// distributions, the success specification. The file is read as the scenario's tree
+// (scenario_tree.hpp: locations, input limits, numbers and fractions, did-you-mean), keys are
+// looked up in the base scenario's field lists (study_key_lookup.cpp), and each value is checked
+// by applying it to the base (study_overrides.hpp). The samples are drawn in study_samples.cpp.
 #include "rovsmc/study.hpp"
 
 #include <algorithm>
@@ -23,6 +23,7 @@
 #include "scenario_fields.hpp"
 #include "scenario_files.hpp"
 #include "scenario_tree.hpp"
+#include "study_overrides.hpp"
 #include "study_reader.hpp"
 
 namespace rovsmc {
@@ -31,8 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace detail;
-
-constexpr std::array<const char*, 4> kDofNames{"x", "y", "z", "psi"};
 
 std::string read_text(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -43,134 +42,6 @@ std::string read_text(const std::string& path, const char* what) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// ---------------------------------------------------------------------------------------------
-// A key path in the base scenario, found through the field lists (the keys `rovsmc scenario`
-// writes), with its value when that is numeric.
-
-// The archive that walks `parts` down the fields of the base scenario: at each level it
-// collects the keys there and follows the one that matches.
-class KeyFinder {
- public:
-  KeyFinder(const std::vector<std::string>& parts, std::size_t depth, std::string walked,
-            KeyLookup& out)
-      : parts_(parts), depth_(depth), walked_(std::move(walked)), out_(out) {}
-
-  void number(const Field& f, double v) { leaf(f.key, {v}); }
-  void per_dof(const Field& f, const Vec4& v) {
-    leaf(f.key, same_on_every_dof(v) ? std::vector<double>{v[0]}
-                                     : std::vector<double>{v[0], v[1], v[2], v[3]});
-  }
-  void flag(const Field& f, bool) { leaf(f.key, {}); }
-  void integer(const Field& f, std::uint64_t v) { leaf(f.key, {static_cast<double>(v)}); }
-  void count(const Field& f, int v) { leaf(f.key, {static_cast<double>(v)}); }
-  void choice(const Field& f, const auto&) { leaf(f.key, {}); }
-  // One number for all thrusters: drawn or swept as that number; a list: swept whole.
-  void per_thruster(const Field& f, const ThrustVector& v, int count) {
-    leaf(f.key, count == 0 ? std::vector<double>{v[0]} : std::vector<double>{});
-  }
-  void text(const Field& f, const std::string&) { leaf(f.key, {}); }
-  void vector3(const Field& f, const Vec3&) { leaf(f.key, {}); }  // swept whole, not drawn
-  void shortcut(const Field& f, double v, const std::vector<ThrusterSpec>& layout) {
-    if (layout.empty()) number(f, v);  // no such key with a layout
-  }
-  // A layout's thruster by its name, as --set takes it: thrusters.layout.NAME.KEY.
-  void layout(const Field& f, const ThrusterParameters& t) {
-    if (t.layout.empty()) return;
-    level(f.key, [&](KeyFinder& a) {
-      for (const ThrusterSpec& thruster : t.layout) {
-        a.level(thruster.name, [&](KeyFinder& b) { fields(b, thruster); });
-      }
-    });
-  }
-  void gain(const Field& f, const GainLaw& g) {
-    if (!g.adaptive) return per_dof(f, g.initial);  // a fixed gain is written as its value
-    level(f.key, [&](KeyFinder& a) { adaptive_gain_fields(a, g); });
-  }
-  template <class Visit>
-  void section(std::string_view key, Visit&& visit) {
-    level(key, visit);
-  }
-  void nominal_vehicle(std::string_view key, const ClosedLoopParameters& loop) {
-    if (loop.nominal_vehicle) section(key, [&](auto& a) { fields(a, *loop.nominal_vehicle); });
-  }
-  void controllers(std::string_view key, const std::vector<NamedController>& list) {
-    level(key, [&](KeyFinder& a) {
-      for (const NamedController& c : list) {
-        a.level(c.name, [&](KeyFinder& b) {
-          fields(b, c.parameters);
-          fields(b, c.sampling);
-        });
-      }
-    });
-  }
-
-  // After the visit of a level: the part was not among its keys.
-  void finish() {
-    if (matched_ || !out_.why.empty()) return;
-    const std::vector<std::string> names(keys_.begin(), keys_.end());
-    out_.why = "no scenario key '" + join(walked_, part()) + "'" + did_you_mean(part(), names);
-  }
-
- private:
-  const std::string& part() const { return parts_[depth_]; }
-  bool matches(std::string_view key) {
-    keys_.emplace_back(key);
-    if (matched_ || key != part()) return false;
-    matched_ = true;
-    return true;
-  }
-  void leaf(std::string_view key, std::vector<double> base) {
-    if (!matches(key)) return;
-    if (depth_ + 1 < parts_.size()) {
-      out_.why = "'" + join(walked_, key) + "' has no sub-keys";
-    } else {
-      out_.base = std::move(base);
-    }
-  }
-  template <class Visit>
-  void level(std::string_view key, Visit&& visit) {
-    if (!matches(key) || depth_ + 1 == parts_.size()) return;  // a whole map: not numeric
-    KeyFinder sub(parts_, depth_ + 1, join(walked_, key), out_);
-    visit(sub);
-    sub.finish();
-  }
-
-  const std::vector<std::string>& parts_;
-  std::size_t depth_;
-  std::string walked_;
-  KeyLookup& out_;
-  std::vector<std::string_view> keys_;
-  bool matched_ = false;
-};
-
-}  // namespace
-
-KeyLookup detail::lookup(const Scenario& base, const std::string& key) {
-  std::vector<std::string> parts;
-  for (std::size_t start = 0;;) {
-    const std::size_t dot = key.find('.', start);
-    parts.push_back(key.substr(start, dot == std::string::npos ? dot : dot - start));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  KeyLookup out;
-  KeyFinder top(parts, 0, "", out);
-  fields(top, base);
-  top.finish();
-  return out;
-}
-
-namespace {
-
-std::string list_text(const std::vector<double>& values) {
-  std::string s = "[";
-  for (std::size_t j = 0; j < values.size(); ++j) {
-    if (j > 0) s += ",";
-    s += format_double(values[j]);
-  }
-  return s + "]";
 }
 
 std::vector<std::string> thruster_names(const Scenario& scenario) {
@@ -191,67 +62,6 @@ void add_layouts(Study& study, std::vector<StudyLayout> values) {
   for (StudyLayout& l : values) study.layouts.push_back(std::move(l));
 }
 
-Scenario resolve(const Study& study, const std::vector<std::string>& extra) {
-  std::vector<std::string> overrides = study.set;
-  overrides.insert(overrides.end(), extra.begin(), extra.end());
-  return study.base_file.empty() ? default_scenario_with(overrides)
-                                 : parse_scenario(study.base_text, study.base_file, overrides);
-}
-
-// The doubles a value's text gives when it is plain numbers: "0.25" or "[1,2,3,4]" (digits,
-// sign, point and exponent only: anything YAML could read otherwise, a fraction, a name, stays
-// text); else empty.
-std::vector<double> numbers_of(std::string_view text) {
-  const auto plain = [](std::string_view t) {
-    return !t.empty() && t.find_first_not_of("0123456789+-.eE") == std::string_view::npos;
-  };
-  const bool list = text.size() >= 2 && text.front() == '[' && text.back() == ']';
-  if (list) text = text.substr(1, text.size() - 2);
-  std::vector<double> out;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = list ? text.find(',', start) : std::string_view::npos;
-    const std::string_view item = text.substr(start, comma == text.npos ? comma : comma - start);
-    double v = 0.0;
-    if (!plain(item) || parse_number(item, v) != NumberStatus::kOk) return {};
-    out.push_back(v);
-    if (comma == std::string_view::npos) return out;
-    start = comma + 1;
-  }
-}
-
-// The base with the doubles `numbers[k]` set at the key of `overrides[k]` (KEY=VALUE), typed:
-// a copy of the scenario read at load, no text read. Null when a key takes its value only as
-// text (set_numbers) or when a value or relation is refused: the text path then gives the
-// reader's message, in the reader's order of keys.
-std::optional<ResolvedScenario> typed_resolved(const Study& study,
-                                               const std::vector<std::string>& overrides,
-                                               const std::vector<std::vector<double>>& numbers) {
-  // A study whose `set` was changed after load (the tuner's) without with_set(): text.
-  if (!study.resolved || study.resolved->overrides != study.set) return std::nullopt;
-  ResolvedScenario r = *study.resolved;
-  try {
-    for (std::size_t k = 0; k < overrides.size(); ++k) {
-      const std::string& o = overrides[k];
-      const std::string_view key = std::string_view(o).substr(0, o.find('='));
-      if (numbers[k].empty() || set_numbers(r, key, numbers[k], o) != SetResult::kSet) {
-        return std::nullopt;
-      }
-    }
-    check_relations(r);
-  } catch (const ScenarioError&) {
-    return std::nullopt;
-  }
-  return r;
-}
-
-std::optional<Scenario> typed_scenario(const Study& study,
-                                       const std::vector<std::string>& overrides,
-                                       const std::vector<std::vector<double>>& numbers) {
-  std::optional<ResolvedScenario> r = typed_resolved(study, overrides, numbers);
-  if (!r) return std::nullopt;
-  return std::move(r->scenario);
-}
-
 // Standard normal CDF, for checking that normal bounds have a usable probability.
 double normal_cdf(double z) {
   return 0.5 * std::erfc(-z / std::numbers::sqrt2);
@@ -263,10 +73,6 @@ Distribution::Kind kind_of(const std::string& name) {
   if (name == "choice") return Distribution::Kind::kChoice;
   if (name == "scale_uniform") return Distribution::Kind::kScaleUniform;
   return Distribution::Kind::kScaleNormal;
-}
-
-bool is_scale(Distribution::Kind k) {
-  return k == Distribution::Kind::kScaleUniform || k == Distribution::Kind::kScaleNormal;
 }
 
 constexpr std::array<std::string_view, 9> kStudyKeys = {
@@ -627,70 +433,6 @@ void StudyReader::read_spec(const Tree& sp, StudySpec& spec) const {
 
 }  // namespace
 
-// ---------------------------------------------------------------------------------------------
-// Draws (the generator is in random.hpp).
-
-double draw(const Distribution& d, std::uint64_t seed, std::uint64_t sample, std::uint64_t key,
-            std::uint64_t stream) {
-  const std::uint64_t base = stream << 40;
-  switch (d.kind) {
-    case Distribution::Kind::kUniform:
-    case Distribution::Kind::kScaleUniform: {
-      const double u = counter_uniform(seed, sample, key, base);
-      return d.lo + (d.hi - d.lo) * u;
-    }
-    case Distribution::Kind::kChoice: {
-      const double u = counter_uniform(seed, sample, key, base);
-      const auto n = d.choices.size();
-      return static_cast<double>(
-          std::min(static_cast<std::size_t>(u * static_cast<double>(n)), n - 1));
-    }
-    case Distribution::Kind::kNormal:
-    case Distribution::Kind::kScaleNormal:
-      // Box-Muller, cosine branch only, one pair of counter values per attempt.
-      for (std::uint64_t attempt = 0; attempt < (1u << 20); ++attempt) {
-        const double z = counter_normal(seed, sample, key, base + 2 * attempt);
-        const double x = d.mean + d.std * z;
-        if (x >= d.min && x <= d.max) return x;
-      }
-      throw StudyError("normal draw: no value in [min, max] after 2^20 attempts");
-  }
-  return 0.0;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Study.
-
-std::int64_t Study::grid_size() const {
-  std::int64_t n = 1;
-  for (const SweepKey& s : sweep) n *= static_cast<std::int64_t>(s.values.size());
-  return n;
-}
-
-std::int64_t Study::total_samples() const {
-  return samples * grid_size();
-}
-
-int Study::thruster_columns() const {
-  std::size_t n = layouts.empty() ? resolved_layout(base.loop.thrusters).size() : 0;
-  for (const StudyLayout& l : layouts) n = std::max(n, l.thrusters.size());
-  return static_cast<int>(n);
-}
-
-std::vector<std::string> Study::value_columns() const {
-  std::vector<std::string> columns;
-  for (const SweepKey& s : sweep) columns.push_back(s.key);
-  for (const VaryKey& v : vary) {
-    const std::string name = is_scale(v.distribution.kind) ? v.key + "_scale" : v.key;
-    if (v.per_dof) {
-      for (const char* d : kDofNames) columns.push_back(name + "_" + d);
-    } else {
-      columns.push_back(name);
-    }
-  }
-  return columns;
-}
-
 Study parse_study(const std::string& text, const std::string& source_name,
                   const std::string& directory) {
   try {
@@ -717,82 +459,6 @@ Study load_study(const std::string& path) {
   const std::string text = read_text(path, "study");
   const std::string dir = fs::path(path).parent_path().string();
   return parse_study(text, path, dir.empty() ? "." : dir);
-}
-
-Sample draw_sample(const Study& study, std::int64_t index) {
-  Sample s;
-  s.index = index;
-  // Grid point: index / samples, row-major over the sweep keys (last key fastest).
-  std::int64_t point = index / study.samples;
-  std::vector<std::size_t> grid(study.sweep.size());
-  for (std::size_t k = study.sweep.size(); k-- > 0;) {
-    const auto n = static_cast<std::int64_t>(study.sweep[k].values.size());
-    grid[k] = static_cast<std::size_t>(point % n);
-    point /= n;
-  }
-  for (std::size_t k = 0; k < study.sweep.size(); ++k) {
-    const std::string& value = study.sweep[k].values[grid[k]];
-    s.values.push_back(value);
-    s.overrides.push_back(study.sweep[k].key + "=" + value);
-    s.numbers.push_back(numbers_of(value));
-  }
-  const auto u = static_cast<std::uint64_t>(index);
-  for (std::size_t k = 0; k < study.vary.size(); ++k) {
-    const VaryKey& v = study.vary[k];
-    const Distribution& d = v.distribution;
-    const int draws = v.per_dof ? 4 : 1;
-    std::vector<double> x(static_cast<std::size_t>(draws));
-    for (int j = 0; j < draws; ++j) x[j] = draw(d, study.seed, u, k, static_cast<std::uint64_t>(j));
-    if (d.kind == Distribution::Kind::kChoice) {
-      std::string list = "[";
-      for (int j = 0; j < draws; ++j) {
-        const std::string& c = d.choices[static_cast<std::size_t>(x[j])];
-        s.values.push_back(c);
-        list += (j > 0 ? "," : "") + c;
-      }
-      s.overrides.push_back(v.key + "=" + (v.per_dof ? list + "]" : s.values.back()));
-      s.numbers.push_back(numbers_of(v.per_dof ? list + "]" : s.values.back()));
-      continue;
-    }
-    for (const double xj : x) s.values.push_back(format_double(xj));
-    std::vector<double> value;
-    if (is_scale(d.kind)) {
-      // Factor times the base: one factor for all DOF, or one per DOF.
-      const std::size_t n = std::max<std::size_t>(v.base.size(), x.size());
-      for (std::size_t j = 0; j < n; ++j) {
-        value.push_back(v.base[v.base.size() == 1 ? 0 : j] * x[x.size() == 1 ? 0 : j]);
-      }
-    } else {
-      value = x;
-    }
-    s.overrides.push_back(v.key + "=" +
-                          (value.size() == 1 ? format_double(value[0]) : list_text(value)));
-    s.numbers.push_back(std::move(value));  // the doubles the text reads back as
-  }
-  return s;
-}
-
-Study with_set(const Study& study, const std::vector<std::string>& overrides,
-               const std::vector<std::vector<double>>& numbers) {
-  Study out = study;
-  out.set.insert(out.set.end(), overrides.begin(), overrides.end());
-  out.resolved = nullptr;
-  if (numbers.size() == overrides.size()) {
-    if (std::optional<ResolvedScenario> r = typed_resolved(study, overrides, numbers)) {
-      r->overrides = out.set;
-      out.resolved = std::make_shared<const ResolvedScenario>(std::move(*r));
-    }
-  }
-  return out;
-}
-
-Scenario sample_scenario(const Study& study, const Sample& sample) {
-  if (sample.numbers.size() == sample.overrides.size()) {
-    if (std::optional<Scenario> typed = typed_scenario(study, sample.overrides, sample.numbers)) {
-      return std::move(*typed);
-    }
-  }
-  return resolve(study, sample.overrides);
 }
 
 }  // namespace rovsmc
