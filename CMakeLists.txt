@@ -183,8 +183,8 @@ endif()
 # machinery. A library of its own, for the CLI and the tests, not installed: rovsmc itself (and
 # a find_package consumer) does not depend on NLopt.
 find_package(NLopt 2.6 REQUIRED)
-add_library(rovsmc_tune STATIC src/tune.cpp src/tune_evaluation.cpp src/tune_outputs.cpp
-  src/tune_spec.cpp)
+add_library(rovsmc_tune STATIC src/tune.cpp src/tune_evaluation.cpp src/tune_keys.cpp
+  src/tune_outputs.cpp src/tune_spec.cpp src/tuning.cpp)
 target_include_directories(rovsmc_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(rovsmc_tune PUBLIC rovsmc::rovsmc PRIVATE NLopt::nlopt
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> rovsmc_build_options)

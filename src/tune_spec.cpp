@@ -1,8 +1,7 @@
-// The tuning file read and validated (docs/tuning.md): its keys declared once (tuning_keys), the
-// base scenario, `set` and the draws read by the study file's reader (study_reader.hpp), the
-// tuned keys looked up in the base scenario's field lists, metrics by the metric list.
-#include <nlopt.hpp>
-
+// The tuning file read and validated (docs/tuning.md): its keys from the key table
+// (tune_keys.cpp), the base scenario, `set` and the draws read by the study file's reader
+// (study_reader.hpp), the tuned keys looked up in the base scenario's field lists, metrics by
+// the metric list.
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -24,74 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 using namespace detail;
 
-constexpr std::array<const char*, 4> kDofNames{"x", "y", "z", "psi"};
-
-// Every key of a tuning file. The sections' allowed keys are taken from the paths.
-constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
-    {"base", "the built-in paper scenario", "a scenario file, relative to the tuning file",
-     "the base scenario"},
-    {"set", "none", "a list of KEY.PATH=VALUE", "fixed overrides of the base scenario"},
-    {"controller", "the base's controller, if it has one only", "a controller of the base",
-     "the controller tuned (tuned.yaml keeps the others as they are)"},
-    {"tune", "required", "a map of 1 to 20 scenario keys to the maps below",
-     "the keys to tune (numeric scenario keys, as for --set)"},
-    {"tune.KEY.min", "required", "a finite number; > 0 with scale log", "lower bound"},
-    {"tune.KEY.max", "required", "a finite number > min", "upper bound"},
-    {"tune.KEY.scale", "linear", "linear or log",
-     "the optimizer's coordinate: the value, or its logarithm"},
-    {"tune.KEY.per_dof", "false", "true or false",
-     "four values (x, y, z, psi) tuned apart; false: one value for all four DOF"},
-    {"tune.KEY.start", "the base scenario's value", "in [min, max]; one number, four with per_dof",
-     "the start point"},
-    {"samples", "one sample, no draws", "a map of the keys below",
-     "the vehicles the gains are judged on"},
-    {"samples.count", "16 with vary, else 1", "an integer 1..100000",
-     "tuning samples: sample indices 0 .. count-1"},
-    {"samples.held_out", "0", "an integer 0..1000000",
-     "held-out samples: indices count .. count+held_out-1, other draws of the same vary"},
-    {"samples.seed", "1", "an integer 0..2^53", "the draws' seed (as a study's)"},
-    {"samples.vary", "none", "a study file's vary map (docs/studies.md)",
-     "the keys drawn per sample and their distributions"},
-    {"objective", "required", "a term (map) or a non-empty list of terms",
-     "minimized: the sum of weight x aggregate of the metric"},
-    {"objective.metric", "required", "METRIC, METRIC.COMPONENT, METRIC.sum, .max or .mean",
-     "a metric of metrics.json (a per-DOF or per-thruster one: a component or a reduction)"},
-    {"objective.aggregate", "mean", "mean, max or pP (0 <= P <= 100, e.g. p90)",
-     "over the samples that ran (not failed)"},
-    {"objective.weight", "1", "a finite number > 0", "the term's weight"},
-    {"constraints", "none", "a list of constraints", "aggregate of a metric <= max"},
-    {"constraints.metric", "required", "as objective.metric", "the constrained metric"},
-    {"constraints.aggregate", "max", "as objective.aggregate", "over the samples that ran"},
-    {"constraints.max", "required", "a finite number", "the bound"},
-    {"constraint_handling", "penalty", "penalty or optimizer",
-     "penalty: added to the score; optimizer: NLopt's inequality constraints (cobyla, isres)"},
-    {"penalty", "100", "a finite number > 0",
-     "score per unit of normalized violation, (aggregate - max) / |max|"},
-    {"failure_penalty", "1000", "a finite number > 0",
-     "score per failed (diverged) fraction of the samples; twice it when none ran"},
-    {"optimizer.algorithm", "bobyqa", "bobyqa, cobyla, subplex, nelder_mead, direct_l, crs2, isres",
-     "the NLopt algorithm (docs/tuning.md, Algorithms)"},
-    {"optimizer.max_evaluations", "100", "an integer 1..1000000 (--max-evaluations)",
-     "budget of evaluations (each runs every tuning sample), the start included"},
-    {"optimizer.max_time", "0 (none)", "a number >= 0 [s]",
-     "budget of wall time; the evaluations done then depend on the machine"},
-    {"optimizer.seed", "1", "an integer 0..2^32-1", "NLopt's random numbers (crs2, isres)"},
-    {"optimizer.x_tolerance", "1e-4", "0 <= x_tolerance < 1",
-     "stop when a step changes every normalized coordinate by less (local algorithms)"},
-    {"optimizer.initial_step", "0.1", "0 < initial_step <= 1",
-     "the local algorithms' first step, in normalized coordinates"},
-    {"optimizer.population", "0 (NLopt's default)", "an integer 0..100000",
-     "crs2, isres: the population"},
-}};
-
-std::span<const TuningKeyInfo> all_keys() {
-  return kTuningKeys;
-}
-
 // The keys directly under `section` ("" for the top): the next part of each path below it.
 std::vector<std::string_view> keys_of(std::string_view section) {
   std::vector<std::string_view> out;
-  for (const TuningKeyInfo& k : all_keys()) {
+  for (const TuningKeyInfo& k : tuning_keys()) {
     std::string_view p = k.path;
     if (!section.empty()) {
       if (p.size() <= section.size() || p.substr(0, section.size()) != section ||
@@ -105,22 +40,6 @@ std::vector<std::string_view> keys_of(std::string_view section) {
   }
   return out;
 }
-
-constexpr TuningAlgorithm kAlgorithms[] = {
-    {"bobyqa", nlopt::LN_BOBYQA, false, false, false,
-     "local, quadratic models of the score (Powell); bounds only"},
-    {"cobyla", nlopt::LN_COBYLA, false, true, false,
-     "local, linear models; takes the constraints itself (constraint_handling: optimizer)"},
-    {"subplex", nlopt::LN_SBPLX, false, false, false,
-     "local, Nelder-Mead on subspaces (Rowan); robust to a noisy or kinked score"},
-    {"nelder_mead", nlopt::LN_NELDERMEAD, false, false, false, "local, the simplex method"},
-    {"direct_l", nlopt::GN_DIRECT_L, true, false, false,
-     "global, deterministic: divides the box (Gablonsky and Kelley's locally biased DIRECT)"},
-    {"crs2", nlopt::GN_CRS2_LM, true, false, true,
-     "global, controlled random search with local mutation (Kaelo and Ali)"},
-    {"isres", nlopt::GN_ISRES, true, true, true,
-     "global, evolution strategy with stochastic ranking; takes the constraints itself"},
-};
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -211,7 +130,7 @@ Tuning TuningReader::tuning(const Tree& root, const std::string& text) {
   if (const Tree* p = root.find("failure_penalty")) {
     t.failure_penalty = number(*p, "failure_penalty", positive, "> 0");
   }
-  t.algorithm = &kAlgorithms[0];
+  t.algorithm = &tuning_algorithms()[0];
   if (const Tree* o = root.find("optimizer")) read_optimizer(*o, t);
   if (t.handling == Tuning::Handling::kOptimizer) {
     const Tree* h = root.find("constraint_handling");
@@ -498,10 +417,10 @@ void TuningReader::read_optimizer(const Tree& node, Tuning& t) const {
   section(node, "optimizer");
   if (const Tree* a = node.find("algorithm")) {
     std::vector<std::string_view> names;
-    for (const TuningAlgorithm& x : kAlgorithms) names.push_back(x.name);
+    for (const TuningAlgorithm& x : tuning_algorithms()) names.push_back(x.name);
     const std::string& name =
         name_in(*a, "optimizer.algorithm", "algorithm", "an algorithm", names);
-    for (const TuningAlgorithm& x : kAlgorithms) {
+    for (const TuningAlgorithm& x : tuning_algorithms()) {
       if (x.name == name) t.algorithm = &x;
     }
   }
@@ -533,157 +452,7 @@ void TuningReader::read_optimizer(const Tree& node, Tuning& t) const {
   }
 }
 
-std::string cell(std::string_view s) {
-  std::string out;
-  for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
-  return out;
-}
-
 }  // namespace
-
-std::span<const TuningKeyInfo> tuning_keys() {
-  return all_keys();
-}
-
-std::string tuning_keys_markdown() {
-  std::string s =
-      "| key | default | allowed | meaning |\n"
-      "|---|---|---|---|\n";
-  for (const TuningKeyInfo& k : all_keys()) {
-    s += "| `" + std::string(k.path) + "` | " + cell(k.fallback) + " | " + cell(k.allowed) + " | " +
-         cell(k.description) + " |\n";
-  }
-  return s;
-}
-
-std::span<const TuningAlgorithm> tuning_algorithms() {
-  return kAlgorithms;
-}
-
-// ---------------------------------------------------------------------------------------------
-
-double MetricSelector::value(const Metrics& m) const {
-  const std::span<const double> v = metric->values(m);
-  switch (reduce) {
-    case Reduce::kScalar:
-      return v[0];
-    case Reduce::kComponent:
-      return v[component];
-    case Reduce::kSum:
-    case Reduce::kMean: {
-      double sum = 0.0;
-      for (const double x : v) sum += x;
-      return reduce == Reduce::kSum ? sum : sum / static_cast<double>(v.size());
-    }
-    case Reduce::kMax: {
-      double best = v[0];
-      for (const double x : v) best = std::isnan(x) ? x : std::max(best, x);
-      return best;
-    }
-  }
-  return v[0];
-}
-
-std::string Aggregate::text() const {
-  switch (kind) {
-    case Kind::kMean:
-      return "mean";
-    case Kind::kMax:
-      return "max";
-    case Kind::kPercentile:
-      return "p" + format_double(percentile);
-  }
-  return "mean";
-}
-
-double Aggregate::of(std::vector<double> values) const {
-  if (values.empty()) return std::nan("");
-  switch (kind) {
-    case Kind::kMean: {
-      double sum = 0.0;
-      for (const double x : values) sum += x;  // in sample order: the same sum every time
-      return sum / static_cast<double>(values.size());
-    }
-    case Kind::kMax:
-      return *std::max_element(values.begin(), values.end());
-    case Kind::kPercentile:
-      std::sort(values.begin(), values.end());
-      return rovsmc::percentile(values, percentile);
-  }
-  return std::nan("");
-}
-
-double Constraint::violation(double a) const {
-  if (std::isnan(a)) return 1.0;
-  return max == 0.0 ? a - max : (a - max) / std::abs(max);
-}
-
-std::size_t Tuning::dimension() const {
-  std::size_t n = 0;
-  for (const TunedKey& k : keys) n += static_cast<std::size_t>(k.size());
-  return n;
-}
-
-std::vector<std::string> Tuning::value_columns() const {
-  std::vector<std::string> c;
-  for (const TunedKey& k : keys) {
-    if (k.per_dof) {
-      for (const char* d : kDofNames) c.push_back(k.key + "_" + d);
-    } else {
-      c.push_back(k.key);
-    }
-  }
-  return c;
-}
-
-std::vector<double> Tuning::start() const {
-  std::vector<double> x;
-  for (const TunedKey& k : keys) x.insert(x.end(), k.start.begin(), k.start.end());
-  return x;
-}
-
-std::vector<std::vector<double>> Tuning::numbers(const std::vector<double>& values) const {
-  std::vector<std::vector<double>> out;
-  std::size_t j = 0;
-  for (const TunedKey& k : keys) {
-    const auto n = static_cast<std::size_t>(k.size());
-    out.emplace_back(values.begin() + static_cast<std::ptrdiff_t>(j),
-                     values.begin() + static_cast<std::ptrdiff_t>(j + n));
-    j += n;
-  }
-  return out;
-}
-
-Study Tuning::study_with(const std::vector<double>& values) const {
-  return with_set(study, overrides(values), numbers(values));
-}
-
-std::vector<std::string> Tuning::overrides(const std::vector<double>& values) const {
-  std::vector<std::string> o;
-  std::size_t j = 0;
-  for (const TunedKey& k : keys) {
-    if (k.per_dof) {
-      o.push_back(k.key + "=[" + format_double(values[j]) + "," + format_double(values[j + 1]) +
-                  "," + format_double(values[j + 2]) + "," + format_double(values[j + 3]) + "]");
-    } else {
-      o.push_back(k.key + "=" + format_double(values[j]));
-    }
-    j += static_cast<std::size_t>(k.size());
-  }
-  return o;
-}
-
-std::vector<std::int64_t> Tuning::tuning_samples() const {
-  std::vector<std::int64_t> s;
-  for (std::int64_t i = 0; i < study.samples; ++i) s.push_back(i);
-  return s;
-}
-
-std::vector<std::int64_t> Tuning::held_out_samples() const {
-  std::vector<std::int64_t> s;
-  for (std::int64_t i = 0; i < held_out; ++i) s.push_back(study.samples + i);
-  return s;
-}
 
 Tuning parse_tuning(const std::string& text, const std::string& source_name,
                     const std::string& directory) {
