@@ -179,6 +179,12 @@ add_test(NAME citation_cff
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DPROJECT_VERSION=${PROJECT_VERSION}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/meta/citation.cmake)
 
+# No file in src/, include/ or app/ over 600 lines (docs/style.md, habit 15).
+add_test(NAME file_length
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DMAX_LINES=600
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/meta/file_length.cmake)
+set_tests_properties(file_length PROPERTIES LABELS layout)
+
 # The installed tree on its own: shipped scenarios, vehicles and examples under share/rovsmc,
 # run by the installed rovsmc (and its figures drawn by the installed scripts).
 if(ROVSMC_BUILD_APPS)
