@@ -76,6 +76,7 @@ add_library(rovsmc
   src/scenario_set.cpp
   src/scenario_sanity.cpp
   src/scenario_tree.cpp
+  src/scenario_yaml.cpp
   src/scenario_writer.cpp
   src/sensor.cpp
   src/signals.cpp

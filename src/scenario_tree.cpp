@@ -1,16 +1,14 @@
-// The scenario's YAML tree (scenario_tree.hpp): conversion from yaml-cpp with locations and
-// input limits, overrides, numbers, names and the NodeReader.
+// The scenario's YAML tree (scenario_tree.hpp): messages, overrides, numbers, names and the
+// NodeReader. The tree is built from yaml-cpp's events in scenario_yaml.cpp.
 #include "scenario_tree.hpp"
-
-#include <yaml-cpp/depthguard.h>
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <system_error>
 #include <utility>
@@ -87,216 +85,10 @@ std::string location(const Origin& origin, std::string_view source) {
   throw ScenarioError(message(location(at, source), path, problem, allowed));
 }
 
-namespace {
-
-// How the nodes of one converted document get their origins.
-struct OriginSource {
-  Origin::Kind kind;
-  std::string_view source;         // for error messages while converting
-  std::string_view override_text;  // kOverride
-
-  Origin at(const YAML::Mark& mark, const Origin& fallback) const {
-    Origin o;
-    o.kind = kind;
-    if (kind == Origin::Kind::kFile) {
-      if (mark.is_null() || mark.line < 0) return fallback;
-      o.line = mark.line + 1;
-      o.column = mark.column + 1;
-    } else if (kind == Origin::Kind::kOverride) {
-      o.override_text = std::string(override_text);
-    }
-    return o;
-  }
-};
-
-// What one document may hold. A scenario is a few hundred values at most five levels deep;
-// the limits keep a hostile file from exhausting the stack (nesting) or memory (aliases, which
-// the conversion below expands: a few lines of `&a [*b, *b, ...]` make an exponential tree).
-struct DocumentBudget {
-  int depth = 0;
-  std::size_t nodes = 0;
-};
-
-Tree convert(const YAML::Node& node, const OriginSource& from, const Origin& fallback,
-             const std::string& path, DocumentBudget& budget) {
-  Tree tree;
-  tree.origin = from.at(node.Mark(), fallback);
-  if (++budget.nodes > kMaxScenarioValues) {
-    fail(tree.origin, from.source, path,
-         "more than " + std::to_string(kMaxScenarioValues) +
-             " values (counting each use of a YAML alias)",
-         "at most " + std::to_string(kMaxScenarioValues) + " values in a scenario");
-  }
-  if (node.IsSequence() || node.IsMap()) {
-    if (budget.depth >= kMaxScenarioNesting) {
-      fail(tree.origin, from.source, path,
-           "nested more than " + std::to_string(kMaxScenarioNesting) + " levels deep",
-           "at most " + std::to_string(kMaxScenarioNesting) + " levels of lists and maps");
-    }
-  }
-  struct Level {
-    int& depth;
-    explicit Level(int& d) : depth(++d) {}
-    ~Level() { --depth; }
-  } level(budget.depth);
-  switch (node.Type()) {
-    case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null:
-      tree.kind = Tree::Kind::kNull;
-      break;
-    case YAML::NodeType::Scalar:
-      tree.kind = Tree::Kind::kScalar;
-      tree.scalar = node.Scalar();
-      break;
-    case YAML::NodeType::Sequence: {
-      tree.kind = Tree::Kind::kList;
-      std::size_t i = 0;
-      for (const YAML::Node& item : node) {
-        tree.children.push_back(
-            convert(item, from, tree.origin, path + "[" + std::to_string(i++) + "]", budget));
-      }
-      break;
-    }
-    case YAML::NodeType::Map:
-      tree.kind = Tree::Kind::kMap;
-      for (const auto& entry : node) {
-        Key key{"", from.at(entry.first.Mark(), tree.origin)};
-        if (!entry.first.IsScalar()) {
-          Tree found;
-          found.kind = entry.first.IsNull()       ? Tree::Kind::kNull
-                       : entry.first.IsSequence() ? Tree::Kind::kList
-                                                  : Tree::Kind::kMap;
-          fail(key.origin, from.source, path,
-               "expected a key (a plain name), found " + describe(found));
-        }
-        key.name = entry.first.Scalar();
-        const std::string key_path = join(path, key.name);
-        if (tree.find(key.name) != nullptr) {
-          std::string first;
-          for (const Key& k : tree.keys) {
-            if (k.name == key.name && k.origin.kind == Origin::Kind::kFile) {
-              first = " (first given at line " + std::to_string(k.origin.line) + ")";
-            }
-          }
-          fail(key.origin, from.source, key_path, "duplicate key" + first);
-        }
-        // An empty value (`key:`) is marked at the next token; point at its key instead.
-        Tree value = convert(entry.second, from, key.origin, key_path, budget);
-        if (value.kind == Tree::Kind::kNull) value.origin = key.origin;
-        tree.keys.push_back(std::move(key));
-        tree.children.push_back(std::move(value));
-      }
-      break;
-  }
-  return tree;
-}
-
-}  // namespace
-
 [[noreturn]] void fail_too_large(std::string_view what, std::size_t bytes) {
   throw ScenarioError(message(what, "",
                               "is " + std::to_string(bytes) + " bytes; a scenario is a few KiB",
                               "at most " + std::to_string(kMaxScenarioBytes) + " bytes (1 MiB)"));
-}
-
-namespace {
-
-// Counts the documents of a stream (and where each starts) without building them.
-class DocumentCounter final : public YAML::EventHandler {
- public:
-  std::vector<YAML::Mark> starts;
-  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-};
-
-// YAML::LoadAll, bounded. yaml-cpp 0.7 never finishes some invalid streams: after a stray
-// ',' HandleNextDocument() returns one more empty document forever, allocating as it goes
-// (jbeder/yaml-cpp#1040, fixed upstream after 0.8.0 by #1319; found here by
-// fuzz_scenario_yaml, tests/fuzz_regressions/). So the documents are counted first, at most
-// kMaxDocuments, and only the first is built.
-constexpr int kMaxDocuments = 16;
-
-struct Documents {
-  int count = 0;
-  YAML::Node first;   // when count >= 1
-  YAML::Mark second;  // where the second one starts, when count >= 2
-};
-
-Documents load_documents(std::string_view text, std::string_view source) {
-  const std::string copy(text);
-  std::istringstream in(copy);
-  YAML::Parser parser(in);
-  DocumentCounter counter;
-  Documents out;
-  while (out.count <= kMaxDocuments && parser.HandleNextDocument(counter)) ++out.count;
-  if (out.count > kMaxDocuments) {
-    throw ScenarioError(message(source, "",
-                                "invalid YAML: the parser finds no end to it (more than " +
-                                    std::to_string(kMaxDocuments) +
-                                    " documents; a stray ',' outside [ ] or { } does this)"));
-  }
-  if (out.count >= 1) out.first = YAML::Load(copy);
-  if (out.count >= 2) out.second = counter.starts[1];
-  return out;
-}
-
-}  // namespace
-
-Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind,
-               const DocumentNames& names) {
-  if (text.size() > kMaxScenarioBytes) fail_too_large(source, text.size());
-  Documents documents;
-  try {
-    documents = load_documents(text, source);
-  } catch (const YAML::DeepRecursion& e) {
-    // yaml-cpp's own guard (0.7: about 1000 levels) stops its recursive parser.
-    std::string where(source);
-    if (!e.mark.is_null()) {
-      where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
-    }
-    throw ScenarioError(
-        message(where, "", "nested too deeply for the YAML parser",
-                "at most " + std::to_string(kMaxScenarioNesting) + " levels of lists and maps"));
-  } catch (const YAML::Exception& e) {
-    std::string where(source);
-    if (!e.mark.is_null()) {
-      const std::string line = std::to_string(e.mark.line + 1);
-      const std::string column = std::to_string(e.mark.column + 1);
-      where += ":" + line + ":" + column;
-      const std::string problem = names.syntax.empty()
-                                      ? "invalid YAML at line " + line + ", column " + column
-                                      : std::string(names.syntax);
-      throw ScenarioError(message(where, "", problem + ": " + e.msg));
-    }
-    throw ScenarioError(message(where, "", "invalid YAML: " + e.msg));
-  }
-  const OriginSource from{kind, source, {}};
-  Origin top;
-  top.kind = kind;
-  if (kind == Origin::Kind::kFile) top.line = top.column = 1;
-  if (documents.count == 0) return Tree{Tree::Kind::kNull, top, {}, {}, {}};
-  if (documents.count > 1) {
-    fail(
-        from.at(documents.second, top), source, "",
-        std::string(names.one) + " is one YAML document, found " + std::to_string(documents.count));
-  }
-  DocumentBudget budget;
-  Tree root = convert(documents.first, from, top, "", budget);
-  if (root.kind != Tree::Kind::kMap && root.kind != Tree::Kind::kNull) {
-    fail(root.origin, source, "",
-         "expected a map of " + std::string(names.top_map) + ", found " + describe(root));
-  }
-  return root;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -524,18 +316,7 @@ void apply_override(Tree& root, const std::string& text, bool seed_controllers) 
   origin.kind = Origin::Kind::kOverride;
   origin.override_text = text;
   const std::string value_text = text.substr(eq + 1);
-  YAML::Node parsed;
-  try {
-    parsed = YAML::Load(value_text);
-  } catch (const YAML::DeepRecursion&) {
-    throw bad("value nested too deeply; allowed: at most " + std::to_string(kMaxScenarioNesting) +
-              " levels of lists and maps");
-  } catch (const YAML::Exception& e) {
-    throw bad("invalid YAML value '" + value_text + "': " + e.msg);
-  }
-  const OriginSource from{Origin::Kind::kOverride, "", text};
-  DocumentBudget budget;
-  Tree value = convert(parsed, from, origin, key, budget);
+  Tree value = load_value(text, value_text, key, origin);
 
   // Walk to the target, creating missing maps on the way, then replace or add the target.
   Tree* node = &root;

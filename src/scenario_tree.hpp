@@ -80,6 +80,11 @@ struct DocumentNames {
 Tree load_tree(std::string_view text, std::string_view source, Origin::Kind kind,
                const DocumentNames& names = {});
 
+/// The value of the override `override_text` (`KEY=VALUE`): `value_text`, the first YAML
+/// document of it, at `key`, every node given `origin`, within the input limits.
+Tree load_value(const std::string& override_text, const std::string& value_text,
+                const std::string& key, const Origin& origin);
+
 /// Applies `KEY.PATH=VALUE` to `root`, creating missing maps on the way. A key under
 /// `controllers` of a tree without one seeds the default controllers first when
 /// `seed_controllers` (a file without `controllers` runs the default set). In a list of maps

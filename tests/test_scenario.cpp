@@ -1170,6 +1170,46 @@ TEST(ScenarioErrors, DuplicateKeyAndSeveralDocuments) {
   EXPECT_TRUE(contains(parse_error("a: 1\n---\nb: 2\n"), "one YAML document"));
 }
 
+// The tree is built from the parser's events in one pass (src/scenario_yaml.cpp): aliases are
+// copies counted where they are used, keys are plain names, and a syntax error anywhere in the
+// stream is reported before a problem of the values in front of it.
+TEST(ScenarioYaml, AliasesAreCopiesWithTheirAnchorsOrigin) {
+  const Scenario s = parse_scenario("reference:\n  amplitude: [&a 0.25, *a, 1, *a]\n", "x.yaml");
+  EXPECT_EQ(s.loop.reference.amplitude, v4(0.25, 0.25, 1, 0.25));
+  // A whole map reused: the second use is checked like the first, at the anchor's line.
+  EXPECT_TRUE(contains(parse_error("vehicle: &v {mass: -1}\nnominal_vehicle: *v\n"),
+                       "x.yaml:1:20: vehicle.mass: -1 is out of range; allowed: mass > 0"));
+  EXPECT_TRUE(contains(parse_error("nominal_vehicle: &v {mass: -1}\nvehicle: *v\n"),
+                       "x.yaml:1:28: vehicle.mass: -1 is out of range"));
+  // An alias as a key is its anchor's name.
+  EXPECT_EQ(parse_error("simulation:\n  &k duration: 3\n  *k : 4\n"),
+            "x.yaml:2:3: simulation.duration: duplicate key (first given at line 2)");
+  // An alias inside its own node is a tree without end.
+  EXPECT_TRUE(contains(parse_error("reference:\n  amplitude: &a [1, *a]\n"),
+                       "reference.amplitude[1]: nested more than 32 levels deep"));
+}
+
+TEST(ScenarioYaml, KeysArePlainNames) {
+  EXPECT_EQ(parse_error("simulation:\n  ? [a, b]\n  : 1\n"),
+            "x.yaml:2:5: simulation: expected a key (a plain name), found a list");
+  EXPECT_EQ(parse_error("simulation:\n  ? {a: 1}\n  : 1\n"),
+            "x.yaml:2:5: simulation: expected a key (a plain name), found a map");
+  EXPECT_TRUE(contains(parse_error("simulation:\n  : 1\n"),
+                       "simulation: expected a key (a plain name), found nothing (null)"));
+}
+
+TEST(ScenarioYaml, ASyntaxErrorLaterInTheStreamComesFirst) {
+  EXPECT_TRUE(contains(parse_error("vehicle:\n  mass: 5\n  mass: 6\nthrusters: [1, 2\n"),
+                       "invalid YAML at line"));
+  EXPECT_TRUE(
+      contains(parse_error("vehicle: {mass: 5, mass: 6}\n---\n[1, 2\n"), "invalid YAML at line"));
+  // Without one, the first problem in document order.
+  EXPECT_EQ(parse_error("vehicle:\n  mass: 5\n  mass: 6\n  mass: 7\n"),
+            "x.yaml:3:3: vehicle.mass: duplicate key (first given at line 2)");
+  // An override's value: the first YAML document of it.
+  EXPECT_TRUE(contains(override_error({"reference.amplitude=[1, 2"}), "invalid YAML value"));
+}
+
 TEST(ScenarioErrors, OverrideNamedInsteadOfALine) {
   EXPECT_TRUE(contains(override_error({"controllers.antsmc.law.alpha=2.5"}),
                        "--set controllers.antsmc.law.alpha=2.5: controllers.antsmc.law.alpha: 2.5 "
