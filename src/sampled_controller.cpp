@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "number_text.hpp"
 #include "rovsmc/closed_loop.hpp"
@@ -82,6 +83,49 @@ const SampledControllerParameters& validated(const SampledControllerParameters& 
   law.output(t, state, y.cos_psi, y.sin_psi, reference, out);
 }
 
+// The sub-steps' body in closed loop: OutputFeedbackLaw::derivative, the observer and the gain
+// laws, reads no switch but the open loop's (the law's form, the allocation and the thrusters
+// enter an update once, outside the sub-steps), so this is all a compiled body knows; for
+// derivative() only (compiled_configuration.hpp). The boundary layer is not in the sub-steps,
+// and a fixed gain is a masked rate (GainLaw::derivative), a value here as in every body.
+struct ClosedLoopSubsteps {
+  static constexpr bool kKnown = true;
+  static constexpr LawForm kForm = LawForm::general;  // not read by derivative()
+  static constexpr AllocationMethod kAllocation = AllocationMethod::pseudoinverse;  // not read
+  static constexpr int kThrusters = 0;                                              // not read
+  static constexpr bool kSensor = false;                                            // not read
+};
+
+// The N sub-steps of one period from `state` (update()'s step 1) in the body compiled for
+// `Config` (ClosedLoopSubsteps, or RunTime: open loop), out of line and on local copies of the
+// state and the held inputs: the stores of the stages then alias nothing the compiler has to
+// reload (the law's constants, the inputs), and RK4's four stages run unrolled, each with the
+// right-hand side inlined, the state and the constants in registers. Returns Config::kKnown:
+// the body taken, written by the body itself (SampledController::substeps_compiled()).
+template <class Config>
+[[gnu::noinline]] bool integrate_period(const OutputFeedbackLaw& law,
+                                        const ControllerInputs& inputs, Integrator integrator,
+                                        int substeps, double h, ControllerState& state) noexcept {
+  ControllerInputs held = inputs;
+  held.observer_terms = nullptr;  // known here: the observer evaluates its terms in every stage
+  const auto rhs = [&](double, const ControllerState& x, ControllerState& rate)
+      __attribute__((always_inline)) {
+    law.derivative<Config>(x, held, rate);
+  };
+  ControllerState x = state;
+  ControllerState k1;
+  if (integrator == Integrator::euler) {
+    for (int i = 0; i < substeps; ++i) euler_step(rhs, 0.0, h, x, k1);
+  } else {
+    ControllerState k2, k3, k4, scratch;
+    for (int i = 0; i < substeps; ++i) {
+      rk4_step<Rk4Stages::unrolled>(rhs, 0.0, h, x, k1, k2, k3, k4, scratch);
+    }
+  }
+  state = x;
+  return Config::kKnown;
+}
+
 // A component update() takes as given: finite and within kKernelInputLimit (NaN fails `<=`).
 bool usable(double v) {
   return std::abs(v) <= kKernelInputLimit;
@@ -106,6 +150,7 @@ void SampledController::reset(const Vec4& eta_hat0, const Vec4& nu_hat0) noexcep
   last_reference_.acceleration.setZero();
   result_ = SampledControllerResult{};
   updates_ = 0;
+  substeps_compiled_ = false;
 }
 
 Vec4 SampledController::predicted_measurement(const Vec4& measured) const noexcept {
@@ -163,23 +208,14 @@ const SampledControllerResult& SampledController::update(double t, const Vec4& m
   if (updates_ > 0) {
     // 1. [t_(k-1), t_k]: y_k, f_(k-1) and s_(k-1) held; N sub-steps of h = T / N.
     const ControllerInputs held = law_.inputs(y, held_.command, held_.sliding_variable);
-    // (Inlined into both loops: the sub-steps are a serial chain, and a call per evaluation
-    // would put the state through memory twice.)
-    const auto rhs = [&](double, const ControllerState& x, ControllerState& rate)
-        __attribute__((always_inline)) {
-      law_.derivative(x, held, rate);
-    };
-    ControllerState k1;
-    if (parameters_.integrator == Integrator::euler) {
-      ControllerState x = state_;
-      for (int i = 0; i < parameters_.substeps; ++i) euler_step(rhs, 0.0, substep_, x, k1);
-      state_ = x;
-    } else {
-      ControllerState k2, k3, k4, scratch;
-      for (int i = 0; i < parameters_.substeps; ++i) {
-        rk4_step(rhs, 0.0, substep_, state_, k1, k2, k3, k4, scratch);
-      }
-    }
+    // In the body compiled for a closed loop, or the general one (open loop; or a test's
+    // detail::use_general_substeps): the one dispatch of compiled_configuration.hpp.
+    const bool general = parameters_.controller.open_loop.enabled || general_substeps_;
+    detail::with_constant<false, true>(general, [&]<bool General>() {
+      using Config = std::conditional_t<General, RunTime, ClosedLoopSubsteps>;
+      substeps_compiled_ = integrate_period<Config>(law_, held, parameters_.integrator,
+                                                    parameters_.substeps, substep_, state_);
+    });
   }
   if (!state_.x.allFinite()) [[unlikely]] {
     // Nothing in it can be trusted (a reset with non-finite values, or inputs extreme enough
@@ -227,5 +263,11 @@ const SampledControllerResult& SampledController::update(double t, const Vec4& m
                                                          const Vec4& eta_d_ddot) noexcept {
   return update(t, measured_eta, SignalSample{eta_d, eta_d_dot, eta_d_ddot});
 }
+
+namespace detail {
+void use_general_substeps(SampledController& kernel) noexcept {
+  kernel.general_substeps_ = true;
+}
+}  // namespace detail
 
 }  // namespace rovsmc

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -109,7 +110,8 @@ TEST(Kernel, FirstUpdateIsTheOutputOfTheResetEstimate) {
 
   const OutputFeedbackLaw& law = kernel.law();
   ControllerOutput expected;
-  law.output(0.0, law.initial_state(eta_hat0, nu_hat0), std::cos(y[3]), std::sin(y[3]), r, expected);
+  law.output(0.0, law.initial_state(eta_hat0, nu_hat0), std::cos(y[3]), std::sin(y[3]), r,
+             expected);
   EXPECT_TRUE(same_bits(out.tau, expected.tau));
   EXPECT_TRUE(out.command == expected.command);
   EXPECT_TRUE(out.eta_hat == eta_hat0);
@@ -203,6 +205,78 @@ TEST(Kernel, ReferenceGivenApartIsTheSame) {
     const SampledControllerResult rb = b.update(t, y, r.value, r.rate, r.acceleration);
     ASSERT_TRUE(same_bits(ra.tau, rb.tau));
   }
+}
+
+TEST(Kernel, SubstepsTakeTheirCompiledBodyWithTheGeneralBodysBits) {
+  // update() integrates its sub-steps in the body compiled for a closed loop (every controller
+  // but open loop; sampled_controller.cpp), and that body gives the general one's bits: the
+  // same kernel with detail::use_general_substeps, update by update, over the three presets,
+  // a boundary layer, an adaptive gamma2 with a fixed K, Euler sub-steps and a few sub-steps.
+  struct Case {
+    const char* name;
+    ControllerParameters controller;
+    Integrator integrator;
+    int substeps;
+  };
+  ControllerParameters boundary_layer = ntsmc_preset();
+  boundary_layer.law.boundary_layer = Vec4::Constant(0.02);
+  ControllerParameters adaptive_gamma2 = ntsmc_preset();
+  adaptive_gamma2.observer.gamma2 = antsmc_preset().observer.gamma2;
+  const Case cases[] = {
+      {"antsmc", antsmc_preset(), Integrator::rk4, 50},
+      {"ntsmc", ntsmc_preset(), Integrator::rk4, 50},
+      {"smc", smc_preset(), Integrator::rk4, 50},
+      {"ntsmc, boundary layer 0.02", boundary_layer, Integrator::rk4, 50},
+      {"ntsmc, adaptive gamma2", adaptive_gamma2, Integrator::rk4, 50},
+      {"antsmc, Euler", antsmc_preset(), Integrator::euler, 40},
+      {"smc, Euler", smc_preset(), Integrator::euler, 40},
+      {"antsmc, 3 sub-steps", antsmc_preset(), Integrator::rk4, 3},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    SampledControllerParameters p;
+    p.controller = c.controller;
+    p.integrator = c.integrator;
+    p.substeps = c.substeps;
+    SampledController compiled(p), general(p);
+    detail::use_general_substeps(general);
+    for (SampledController* k : {&compiled, &general}) k->reset(Vec4::Zero(), Vec4::Zero());
+    for (int k = 0; k < 300; ++k) {
+      const double t = 0.01 * k;
+      const SignalSample r = reference_at(t);
+      // A measurement that crosses the estimate: the observer's sgn terms switch.
+      const Vec4 y = r.value + 0.02 * Vec4(std::sin(7.0 * t), std::cos(5.0 * t),
+                                           std::sin(3.0 * t + 1.0), std::cos(11.0 * t));
+      const SampledControllerResult& a = compiled.update(t, y, r);
+      const SampledControllerResult& b = general.update(t, y, r);
+      ASSERT_EQ(compiled.substeps_compiled(), k > 0) << "update " << k;
+      ASSERT_FALSE(general.substeps_compiled()) << "update " << k;
+      ASSERT_TRUE(a.status.ok() && b.status.ok()) << "update " << k;
+      for (int i = 0; i < kControllerStateSize; ++i) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(compiled.state().x[i]),
+                  std::bit_cast<std::uint64_t>(general.state().x[i]))
+            << "update " << k << ", state " << i;
+      }
+      ASSERT_TRUE(same_bits(a.tau, b.tau)) << "update " << k;
+      ASSERT_TRUE(a.command == b.command) << "update " << k;
+    }
+  }
+  // Open loop has no compiled body: the general one, whose sub-steps leave the state alone.
+  SampledControllerParameters p;
+  p.controller = open_loop_preset();
+  SampledController open_loop(p);
+  open_loop.update(0.0, Vec4::Zero(), reference_at(0.0));
+  const ControllerState before = open_loop.state();
+  open_loop.update(0.01, Vec4::Constant(0.1), reference_at(0.01));
+  EXPECT_FALSE(open_loop.substeps_compiled());
+  EXPECT_TRUE(open_loop.state().x == before.x);
+  // reset() forgets which body the sub-steps took.
+  SampledController kernel;
+  kernel.update(0.0, Vec4::Zero(), reference_at(0.0));
+  kernel.update(0.01, Vec4::Zero(), reference_at(0.01));
+  EXPECT_TRUE(kernel.substeps_compiled());
+  kernel.reset(Vec4::Zero(), Vec4::Zero());
+  EXPECT_FALSE(kernel.substeps_compiled());
 }
 
 // --- Configuration -----------------------------------------------------------------------------

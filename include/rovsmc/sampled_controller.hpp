@@ -100,6 +100,14 @@ struct UpdateStatus {
 };
 
 struct ClosedLoopParameters;
+class SampledController;
+
+namespace detail {
+/// Makes `kernel`'s later updates integrate their sub-steps in the general body (RunTime,
+/// compiled_configuration.hpp) whatever its configuration: for tests, which compare the
+/// compiled body's bits with it (tests/test_sampled_controller.cpp).
+void use_general_substeps(SampledController& kernel) noexcept;
+}  // namespace detail
 
 /// Everything the kernel needs. Defaults: the paper's nominal model (0.8 x Table I), Table I's
 /// thrusters, ANTSMC (Table II), 100 Hz with 50 RK4 sub-steps (h = 0.2 ms, the paper's step).
@@ -180,6 +188,11 @@ class SampledController {
   const SampledControllerResult& result() const { return result_; }
   /// Number of updates since the last reset.
   long long updates() const { return updates_; }
+  /// Whether the latest update's sub-steps ran in the body compiled for a closed loop (the
+  /// observer and the gain laws without the open-loop switch, RK4's stages unrolled) rather
+  /// than the general one (open loop); false before any sub-step since the last reset. Written
+  /// by the body itself. Both give the same bits.
+  bool substeps_compiled() const { return substeps_compiled_; }
 
  private:
   SampledControllerParameters parameters_;
@@ -192,6 +205,10 @@ class SampledController {
   SignalSample last_reference_;
   SampledControllerResult result_;
   long long updates_ = 0;
+  bool substeps_compiled_ = false;
+  bool general_substeps_ = false;  // detail::use_general_substeps
+
+  friend void detail::use_general_substeps(SampledController& kernel) noexcept;
 
   // The fault paths, out of line (docs/kernel.md, "Bad inputs").
   Vec4 predicted_measurement(const Vec4& measured) const noexcept;
