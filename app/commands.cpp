@@ -65,7 +65,8 @@ std::vector<const NamedController*> select(const Scenario& scenario,
 // them is refused with the names it needs and the names it has.
 std::vector<const NamedController*> paper_controllers(const Scenario& scenario,
                                                       const std::string& source) {
-  const std::vector<std::string> needed{"antsmc", "ntsmc", "smc"};
+  std::vector<std::string> needed;
+  for (const PresetId id : kPaperPresets) needed.emplace_back(name(id));
   std::string missing, has;
   for (const std::string& name : needed) {
     if (scenario.find(name) == nullptr) missing += (missing.empty() ? "" : ", ") + name;

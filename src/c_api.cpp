@@ -57,7 +57,7 @@ rovsmc::SampledControllerParameters kernel_parameters_from_c(const rovsmc_contro
   const std::optional<ControllerParameters> p = preset(name);
   if (!p) {
     throw std::invalid_argument("rovsmc_controller_config.preset: '" + name +
-                                "' is not a preset; allowed: antsmc, ntsmc, smc");
+                                "' is not a preset; allowed: " + listed_names(kPresetNames));
   }
   // The scenario's rule for nominal_scale (scenario_fields.hpp); the kernel checks the rest.
   const detail::Field& scale = detail::kNominalScale;
@@ -72,7 +72,7 @@ rovsmc::SampledControllerParameters kernel_parameters_from_c(const rovsmc_contro
     throw std::invalid_argument(
         "rovsmc_controller_config.integrator: " +
         (c.integrator == nullptr ? std::string("NULL") : "'" + std::string(c.integrator) + "'") +
-        " is not an integrator; allowed: " + kIntegratorNames);
+        " is not an integrator; allowed: " + listed_names(kIntegrators));
   }
   SampledControllerParameters k;
   k.nominal_vehicle = scaled(VehicleParameters{}, c.nominal_scale);
@@ -149,7 +149,7 @@ extern "C" {
 void rovsmc_controller_config_init(rovsmc_controller_config* config) {
   if (config == nullptr) return;
   const rovsmc::SampledControllerParameters defaults;
-  config->preset = "antsmc";
+  config->preset = rovsmc::name(rovsmc::PresetId::antsmc);  // rovsmc_c.h: the default
   config->period = defaults.period;
   config->substeps = defaults.substeps;
   config->integrator = rovsmc::name(defaults.integrator);

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "rovsmc/metrics.hpp"
+
 namespace rovsmc {
 
 namespace {
@@ -29,9 +31,6 @@ constexpr int kColumns = 1 + 6 * kDof + kMaxThrusters + 3 * kDof + kDof + kMaxTh
 constexpr std::size_t kNumberRoom = 32;
 constexpr std::size_t kMaxRow = kColumns * (kNumberRoom + 1) + 1;  // numbers, commas, newline
 
-constexpr std::array<std::string_view, kDof> kPosition{"x", "y", "z", "psi"};
-constexpr std::array<std::string_view, kDof> kVelocity{"u", "v", "w", "r"};
-
 // The CSV's columns, in order, declared once: `out` sees each block's names and values.
 //   out.put(name, value)                     one column
 //   out.block(prefix, axes, suffix, values)  prefix + axis + suffix for each of the four
@@ -41,18 +40,18 @@ void visit_columns(const CsvColumns& columns, const LogRow& row, Out& out) {
   const ClosedLoopState& x = *row.state;
   const ClosedLoopOutputs& o = *row.outputs;
   out.put("t", row.t);
-  out.block("", kPosition, "", x.eta());
-  out.block("", kVelocity, "", x.nu());
-  out.block("", kPosition, "_hat", x.eta_hat());
-  out.block("", kVelocity, "_hat", x.nu_hat());
-  out.block("", kPosition, "_d", o.reference);
-  out.block("tau_", kPosition, "", o.tau);
+  out.block("", kPositionAxes, "", x.eta());
+  out.block("", kVelocityAxes, "", x.nu());
+  out.block("", kPositionAxes, "_hat", x.eta_hat());
+  out.block("", kVelocityAxes, "_hat", x.nu_hat());
+  out.block("", kPositionAxes, "_d", o.reference);
+  out.block("tau_", kPositionAxes, "", o.tau);
   out.thrusts(x.thrust(), columns.thrusters, "u", "");
-  out.block("s_", kPosition, "", o.sliding_variable);
-  out.block("K_", kPosition, "", x.switching_gain());
-  out.block("gamma2_", kPosition, "", x.gamma2());
+  out.block("s_", kPositionAxes, "", o.sliding_variable);
+  out.block("K_", kPositionAxes, "", x.switching_gain());
+  out.block("gamma2_", kPositionAxes, "", x.gamma2());
   if (columns.measured) {
-    out.block("", kPosition, "_meas", row.measured != nullptr ? *row.measured : Vec4(x.eta()));
+    out.block("", kPositionAxes, "_meas", row.measured != nullptr ? *row.measured : Vec4(x.eta()));
   }
   if (columns.commands) out.thrusts(o.command, columns.thrusters, "f", "_cmd");
 }

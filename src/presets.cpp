@@ -52,12 +52,24 @@ ControllerParameters open_loop_preset() {
   return c;
 }
 
+ControllerParameters preset(PresetId id) {
+  switch (id) {
+    case PresetId::antsmc:
+      return antsmc_preset();
+    case PresetId::ntsmc:
+      return ntsmc_preset();
+    case PresetId::smc:
+      return smc_preset();
+    case PresetId::open_loop:
+      break;
+  }
+  return open_loop_preset();
+}
+
 std::optional<ControllerParameters> preset(std::string_view name) {
-  if (name == "open_loop") return open_loop_preset();
-  if (name == "antsmc") return antsmc_preset();
-  if (name == "ntsmc") return ntsmc_preset();
-  if (name == "smc") return smc_preset();
-  return std::nullopt;
+  const std::optional<PresetId> id = value_named(kPresetNames, name);
+  if (!id) return std::nullopt;
+  return preset(*id);
 }
 
 }  // namespace rovsmc

@@ -62,8 +62,9 @@ inline constexpr Rule kSubsteps{
 inline constexpr Rule kAngle{[](double v) { return v > 0.0 && v < 90.0; }, "0 < angle_deg < 90"};
 inline constexpr Rule kSeed{[](double) { return true; },
                             "an integer 0 <= seed <= 18446744073709551615"};
-inline constexpr Rule kIntegratorName{[](double) { return true; }, "rk4 or euler"};
-inline constexpr Rule kAllocationMethodName{[](double) { return true; }, "pseudoinverse or wls"};
+inline constexpr Rule kIntegratorName{[](double) { return true; }, names_text<kIntegrators>};
+inline constexpr Rule kAllocationMethodName{[](double) { return true; },
+                                            names_text<kAllocationMethods>};
 inline constexpr Rule kAllocationWeight{[](double v) { return v >= 1e-6 && v <= 1e6; },
                                         "1e-6 <= {} <= 1e6"};
 inline constexpr Rule kAllocationGamma{[](double v) { return v >= 1e-14 && v <= 1e6; },
@@ -448,6 +449,8 @@ void fields(A& a, S& s) {
 }
 
 // The open-loop controller's keys (preset: open_loop only; OpenLoopParameters).
+/// A controller's `preset` (kPresetNames): where its keys not given come from.
+inline constexpr std::string_view kPresetKey = "preset";
 inline constexpr Field kOpenLoopTau{"tau", "N, N m", kAnyFinite,
                                     "open_loop: constant body force (X, Y, Z, N), allocated"};
 inline constexpr Field kOpenLoopThrust{

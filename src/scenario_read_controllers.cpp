@@ -18,7 +18,7 @@ namespace rovsmc::detail {
 
 namespace {
 
-constexpr std::array<std::string_view, 4> kPresets = {"antsmc", "ntsmc", "smc", "open_loop"};
+constexpr std::array<std::string_view, kPresetNames.size()> kPresets = names_of(kPresetNames);
 constexpr std::array<std::string_view, 5> kGainKeys = {
     kGainAdaptive.key, kGainRate.key, kGainLeakage.key, kGainInitial.key, kGainValue.key};
 
@@ -54,7 +54,7 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
   }
   NamedController c;
   c.name = key.name;
-  std::vector<std::string_view> keys{"preset", kOpenLoopTau.key, kOpenLoopThrust.key,
+  std::vector<std::string_view> keys{kPresetKey, kOpenLoopTau.key, kOpenLoopThrust.key,
                                      kOpenLoopStart.key};
   for (std::string_view k : keys_of([&](auto& a) { fields(a, c.parameters); })) keys.push_back(k);
   for (std::string_view k : keys_of([&](auto& a) { fields(a, c.sampling); })) keys.push_back(k);
@@ -63,8 +63,8 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
   // Missing keys come from the preset: `preset:`, else the controller's own name. Without
   // one, every key must be given; the first missing one is reported.
   std::optional<ControllerParameters> base;
-  if (const Tree* p = node.find("preset")) {
-    base = preset(name_in(*p, path + ".preset", "preset", "a preset", kPresets));
+  if (const Tree* p = node.find(kPresetKey)) {
+    base = preset(name_in(*p, join(path, kPresetKey), kPresetKey, "a preset", kPresets));
   } else {
     base = preset(key.name);
   }
@@ -72,7 +72,8 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
     fail(key.origin, path,
          "'" + key.name + "' is not a preset name and has no 'preset' key, so " + missing +
              " has no default",
-         "preset: antsmc, ntsmc, smc or open_loop (or give every observer and law key)");
+         std::string(kPresetKey) + ": " + std::string(names_text<kPresetNames>) +
+             " (or give every observer and law key)");
   };
   if (base) c.parameters = *base;
   FieldReader parameters(*this, node, path, "", base ? nullptr : &no_default);

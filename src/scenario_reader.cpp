@@ -62,8 +62,7 @@ ClosedLoopParameters Scenario::loop_for(const NamedController& c) const {
 
 Scenario default_scenario() {
   Scenario s;  // the parameter structs' defaults are Table I and Section IV's
-  s.controllers = {
-      {"antsmc", antsmc_preset(), {}}, {"ntsmc", ntsmc_preset(), {}}, {"smc", smc_preset(), {}}};
+  for (const PresetId id : kPaperPresets) s.controllers.push_back({name(id), preset(id), {}});
   return s;
 }
 

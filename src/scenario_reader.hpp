@@ -76,9 +76,6 @@ class Reader : public NodeReader {
   WorkLimits limits_;
 };
 
-constexpr std::array<std::string_view, 2> kIntegrators = {"rk4", "euler"};
-constexpr std::array<std::string_view, 2> kAllocationMethods = {"pseudoinverse", "wls"};
-
 // The archive that reads one map of the tree into the fields of a struct (scenario_fields.hpp):
 // a field the map does not give keeps its value, or, for a controller without a preset, is
 // reported to `missing`.
@@ -119,15 +116,17 @@ class FieldReader {
     }
   }
   void choice(const Field& f, Integrator& out) {
-    if (const Tree* n = given(f.key)) {
-      out = *integrator_named(
-          r_.name_in(*n, join(path_, f.key), f.key, "an integrator", kIntegrators));
-    }
+    choice_in<kIntegrators>(f, out, f.key, "an integrator");
   }
   void choice(const Field& f, AllocationMethod& out) {
+    choice_in<kAllocationMethods>(f, out, "allocation method", "an allocation method");
+  }
+  // A name of `Table` (names.hpp), with the reader's message for any other.
+  template <const auto& Table, class T>
+  void choice_in(const Field& f, T& out, std::string_view what, std::string_view a_what) {
     if (const Tree* n = given(f.key)) {
-      out = *allocation_method_named(r_.name_in(*n, join(path_, f.key), "allocation method",
-                                                "an allocation method", kAllocationMethods));
+      static constexpr auto names = names_of(Table);
+      out = *value_named(Table, r_.name_in(*n, join(path_, f.key), what, a_what, names));
     }
   }
   // One number for every thruster (count 0), or a list of 1..kMaxThrusters (its length is

@@ -119,7 +119,7 @@ class FieldWriter {
   // preset: open_loop with its force or commands and start time (other controllers: nothing).
   void open_loop(const OpenLoopParameters& o) {
     if (!o.enabled) return;
-    key("preset") << "open_loop";
+    key(kPresetKey) << name(PresetId::open_loop);
     if (o.direct_thrust) {
       key(kOpenLoopThrust.key) << YAML::Flow << YAML::BeginSeq;
       for (int i = 0; i < o.thrust_count; ++i) out_ << number_text(o.thrust[i]);

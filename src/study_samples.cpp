@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rovsmc/csv_log.hpp"
+#include "rovsmc/metrics.hpp"
 #include "rovsmc/random.hpp"
 #include "rovsmc/study.hpp"
 #include "rovsmc/thrusters.hpp"
@@ -18,8 +19,6 @@ namespace rovsmc {
 namespace {
 
 using namespace detail;
-
-constexpr std::array<const char*, 4> kDofNames{"x", "y", "z", "psi"};
 
 }  // namespace
 
@@ -79,7 +78,7 @@ std::vector<std::string> Study::value_columns() const {
   for (const VaryKey& v : vary) {
     const std::string name = is_scale(v.distribution.kind) ? v.key + "_scale" : v.key;
     if (v.per_dof) {
-      for (const char* d : kDofNames) columns.push_back(name + "_" + d);
+      for (std::string_view d : kPositionAxes) columns.push_back(name + "_" + std::string(d));
     } else {
       columns.push_back(name);
     }

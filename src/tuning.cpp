@@ -16,11 +16,7 @@
 
 namespace rovsmc {
 
-namespace {
-
-constexpr std::array<const char*, 4> kDofNames{"x", "y", "z", "psi"};
-
-}  // namespace
+namespace {}  // namespace
 
 double MetricSelector::value(const Metrics& m) const {
   const std::span<const double> v = metric->values(m);
@@ -88,7 +84,7 @@ std::vector<std::string> Tuning::value_columns() const {
   std::vector<std::string> c;
   for (const TunedKey& k : keys) {
     if (k.per_dof) {
-      for (const char* d : kDofNames) c.push_back(k.key + "_" + d);
+      for (std::string_view d : kPositionAxes) c.push_back(k.key + "_" + std::string(d));
     } else {
       c.push_back(k.key);
     }

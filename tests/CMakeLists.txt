@@ -185,6 +185,15 @@ add_test(NAME file_length
     -P ${CMAKE_CURRENT_SOURCE_DIR}/meta/file_length.cmake)
 set_tests_properties(file_length PROPERTIES LABELS layout)
 
+# No source spells a declared name (a Named<T> table: integrators, allocation methods, presets)
+# or the per-DOF axis names a second time (issue 24; tests/meta/spelled_once.py).
+if(ROVSMC_TEST_PYTHON)
+  add_test(NAME spelled_once
+    COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/meta/spelled_once.py
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(spelled_once PROPERTIES LABELS layout)
+endif()
+
 # The installed tree on its own: shipped scenarios, vehicles and examples under share/rovsmc,
 # run by the installed rovsmc (and its figures drawn by the installed scripts).
 if(ROVSMC_BUILD_APPS)

@@ -35,6 +35,7 @@
 #include <optional>
 #include <string_view>
 
+#include "rovsmc/names.hpp"
 #include "rovsmc/types.hpp"
 
 namespace rovsmc {
@@ -45,16 +46,20 @@ enum class AllocationMethod {
   wls,            ///< bounded weighted least squares, active set
 };
 
-/// "pseudoinverse" or "wls".
+/// The methods' names (scenario key `thrusters.allocation.method`).
+inline constexpr std::array<Named<AllocationMethod>, 2> kAllocationMethods{{
+    {"pseudoinverse", AllocationMethod::pseudoinverse},
+    {"wls", AllocationMethod::wls},
+}};
+
+/// The method's name.
 constexpr const char* name(AllocationMethod method) {
-  return method == AllocationMethod::wls ? "wls" : "pseudoinverse";
+  return name_of(kAllocationMethods, method);
 }
 
 /// The method named `text`, or nothing.
 constexpr std::optional<AllocationMethod> allocation_method_named(std::string_view text) {
-  if (text == "pseudoinverse") return AllocationMethod::pseudoinverse;
-  if (text == "wls") return AllocationMethod::wls;
-  return std::nullopt;
+  return value_named(kAllocationMethods, text);
 }
 
 /// `thrusters.allocation` (docs/allocation.md). The weights and gamma are used by wls only.

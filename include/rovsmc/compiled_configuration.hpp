@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "rovsmc/allocation.hpp"
+#include "rovsmc/preset_names.hpp"
 
 namespace rovsmc {
 
@@ -26,15 +27,15 @@ namespace rovsmc {
 /// term; SMC with alpha = 1), or general (the exponents read at run time).
 enum class LawForm : unsigned char { general, antsmc, ntsmc, smc };
 
-/// "general", "antsmc", "ntsmc" or "smc".
+/// "general", or the preset's name (preset_names.hpp).
 constexpr const char* name(LawForm form) {
   switch (form) {
     case LawForm::antsmc:
-      return "antsmc";
+      return name(PresetId::antsmc);
     case LawForm::ntsmc:
-      return "ntsmc";
+      return name(PresetId::ntsmc);
     case LawForm::smc:
-      return "smc";
+      return name(PresetId::smc);
     case LawForm::general:
       break;
   }

@@ -6,9 +6,11 @@
 // there; docs/kernel.md compares the two on tracking, chattering and cost.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string_view>
 
+#include "rovsmc/names.hpp"
 #include "rovsmc/rk4.hpp"
 
 namespace rovsmc {
@@ -19,20 +21,21 @@ enum class Integrator {
   euler,  ///< explicit (forward) Euler
 };
 
-/// "rk4" or "euler".
+/// The methods' names (scenario key `sampling.integrator`, the C API's `integrator`).
+inline constexpr std::array<Named<Integrator>, 2> kIntegrators{{
+    {"rk4", Integrator::rk4},
+    {"euler", Integrator::euler},
+}};
+
+/// The method's name.
 constexpr const char* name(Integrator integrator) {
-  return integrator == Integrator::euler ? "euler" : "rk4";
+  return name_of(kIntegrators, integrator);
 }
 
-/// The method called `text` ("rk4", "euler"), or nothing.
+/// The method called `text`, or nothing.
 constexpr std::optional<Integrator> integrator_named(std::string_view text) {
-  if (text == "rk4") return Integrator::rk4;
-  if (text == "euler") return Integrator::euler;
-  return std::nullopt;
+  return value_named(kIntegrators, text);
 }
-
-/// The allowed names, for messages.
-inline constexpr const char* kIntegratorNames = "rk4, euler";
 
 /// One explicit Euler step of dx/dt = f(t, x): x += h f(t, x). `rate` receives f(t, x).
 template <class State, class Rhs>

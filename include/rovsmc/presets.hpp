@@ -7,6 +7,7 @@
 
 #include "rovsmc/control_law.hpp"
 #include "rovsmc/observer.hpp"
+#include "rovsmc/preset_names.hpp"
 
 namespace rovsmc {
 
@@ -42,7 +43,9 @@ ControllerParameters smc_preset();
 /// are NTSMC's, unused.
 ControllerParameters open_loop_preset();
 
-/// The preset named "antsmc", "ntsmc", "smc" or "open_loop", or nothing.
+/// The preset's parameters.
+ControllerParameters preset(PresetId id);
+/// The preset called `name` (kPresetNames), or nothing.
 std::optional<ControllerParameters> preset(std::string_view name);
 
 }  // namespace rovsmc
