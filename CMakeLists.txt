@@ -91,6 +91,7 @@ add_library(rovsmc
   src/simulation_bodies_12.cpp
   src/study.cpp
   src/study_csv.cpp
+  src/study_records.cpp
   src/study_key_lookup.cpp
   src/study_overrides.cpp
   src/study_report.cpp

@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #ifdef ROVSMC_HAVE_MPI
@@ -227,16 +229,23 @@ std::vector<StudyRun> run_with_progress(const Study& study, const std::vector<st
 }
 
 #ifdef ROVSMC_HAVE_MPI
-// Rank 0 gathers every rank's runs (as runs.csv rows, read back by column name) and whether
-// any rank was interrupted. Returns false on the other ranks, which are then done.
+// Rank 0 gathers every rank's runs (as binary records, encode_runs: the runs as computed, every
+// double bit for bit) and whether any rank was interrupted. Returns false on the other ranks,
+// which are then done.
 bool gather_runs(const Study& study, int rank, int ranks, std::vector<StudyRun>& runs,
                  bool& stopped) {
   int local_interrupted = stopped ? 1 : 0, any_interrupted = 0;
   MPI_Allreduce(&local_interrupted, &any_interrupted, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   stopped = any_interrupted != 0;
-  std::string body;
-  for (const StudyRun& run : runs) body += runs_csv_row(study, run);
-  const int size = static_cast<int>(body.size());
+  const std::string record = encode_runs(runs);
+  // MPI_Gatherv counts in int: every rank learns the total, so all give up together.
+  long long local_bytes = static_cast<long long>(record.size()), all_bytes = 0;
+  MPI_Allreduce(&local_bytes, &all_bytes, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  if (all_bytes > std::numeric_limits<int>::max()) {
+    throw StudyError("MPI: the ranks' runs are " + std::to_string(all_bytes) +
+                     " bytes, more than MPI_Gatherv's 2^31 - 1 (use more shards)");
+  }
+  const int size = static_cast<int>(record.size());
   std::vector<int> sizes(static_cast<std::size_t>(ranks));
   MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   std::vector<int> offsets(static_cast<std::size_t>(ranks), 0);
@@ -249,10 +258,18 @@ bool gather_runs(const Study& study, int rank, int ranks, std::vector<StudyRun>&
     }
     all.resize(static_cast<std::size_t>(sum));
   }
-  MPI_Gatherv(body.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
+  MPI_Gatherv(record.data(), size, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE, 0,
               MPI_COMM_WORLD);
   if (rank != 0) return false;
-  runs = read_runs_csv(study, runs_csv_header(study) + all, "(runs of the MPI ranks)");
+  runs.clear();
+  for (int r = 0; r < ranks; ++r) {
+    const std::string_view bytes = std::string_view(all).substr(
+        static_cast<std::size_t>(offsets[r]), static_cast<std::size_t>(sizes[r]));
+    for (StudyRun& run :
+         decode_runs(study, bytes, "(runs of MPI rank " + std::to_string(r) + ")")) {
+      runs.push_back(std::move(run));
+    }
+  }
   return true;
 }
 #endif

@@ -86,7 +86,8 @@ StudyRun read_run(const Study& study, const std::vector<std::string>& field,
     throw bad(0, "allowed: an integer 0.." + std::to_string(study.total_samples() - 1));
   }
   const std::size_t values = study.value_columns().size();
-  run.values.assign(field.begin() + 1, field.begin() + 1 + static_cast<std::ptrdiff_t>(values));
+  // The values typed once, here: a number where the field is one, as the sample ran with it.
+  for (std::size_t v = 1; v <= values; ++v) run.values.push_back(study_value(field[v]));
   std::size_t k = 1 + values;
   run.controller = field[k];
   if (std::find(study.controllers.begin(), study.controllers.end(), run.controller) ==
@@ -177,7 +178,7 @@ std::string runs_csv_header(const Study& study) {
 
 std::string runs_csv_row(const Study& study, const StudyRun& run) {
   std::string row = std::to_string(run.sample);
-  for (const std::string& v : run.values) row += "," + sanitize(v);
+  for (const StudyValue& v : run.values) row += "," + sanitize(v.text);
   row += "," + run.controller + "," + status_name(run.status) + "," + sanitize(run.reason);
   for (const std::optional<double>& v : metric_fields(study, run)) {
     row += ',';

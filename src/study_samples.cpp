@@ -87,6 +87,16 @@ std::vector<std::string> Study::value_columns() const {
   return columns;
 }
 
+StudyValue study_value(std::string text) {
+  StudyValue value;
+  if (const std::vector<double> numbers = numbers_of(text);
+      numbers.size() == 1 && text.front() != '[') {
+    value.number = numbers[0];
+  }
+  value.text = std::move(text);
+  return value;
+}
+
 Sample draw_sample(const Study& study, std::int64_t index) {
   Sample s;
   s.index = index;
@@ -100,7 +110,7 @@ Sample draw_sample(const Study& study, std::int64_t index) {
   }
   for (std::size_t k = 0; k < study.sweep.size(); ++k) {
     const std::string& value = study.sweep[k].values[grid[k]];
-    s.values.push_back(value);
+    s.values.push_back(study_value(value));
     s.overrides.push_back(study.sweep[k].key + "=" + value);
     s.numbers.push_back(numbers_of(value));
   }
@@ -115,14 +125,15 @@ Sample draw_sample(const Study& study, std::int64_t index) {
       std::string list = "[";
       for (int j = 0; j < draws; ++j) {
         const std::string& c = d.choices[static_cast<std::size_t>(x[j])];
-        s.values.push_back(c);
+        s.values.push_back(study_value(c));
         list += (j > 0 ? "," : "") + c;
       }
-      s.overrides.push_back(v.key + "=" + (v.per_dof ? list + "]" : s.values.back()));
-      s.numbers.push_back(numbers_of(v.per_dof ? list + "]" : s.values.back()));
+      const std::string value = v.per_dof ? list + "]" : s.values.back().text;
+      s.overrides.push_back(v.key + "=" + value);
+      s.numbers.push_back(numbers_of(value));
       continue;
     }
-    for (const double xj : x) s.values.push_back(format_double(xj));
+    for (const double xj : x) s.values.push_back({xj, format_double(xj)});
     std::vector<double> value;
     if (is_scale(d.kind)) {
       // Factor times the base: one factor for all DOF, or one per DOF.

@@ -25,6 +25,7 @@ add_executable(rovsmc_unit_tests
   test_performance_equivalence.cpp
   test_compiled_configuration.cpp
   test_study.cpp
+  test_study_records.cpp
   test_scenario_set.cpp
   test_sampled_controller.cpp
   test_kernel_fail_safe.cpp

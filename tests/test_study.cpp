@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rovsmc/closed_loop.hpp"
+#include "rovsmc/output_file.hpp"
 #include "rovsmc/scenario.hpp"
 
 namespace {
@@ -134,13 +135,18 @@ TEST(StudyFile, DrawsAreOverridesOfTheBaseScenario) {
   const rovsmc::Sample b = rovsmc::draw_sample(s, 2);
   EXPECT_EQ(a.values, b.values);
   ASSERT_EQ(a.overrides.size(), 3u);
-  const double factor = std::stod(a.values[0]);
+  // A draw is its double, and the shortest text that reads back as it; a choice's name, text.
+  ASSERT_TRUE(a.values[0].number.has_value());
+  const double factor = *a.values[0].number;
+  EXPECT_EQ(a.values[0].text, rovsmc::format_double(factor));
+  EXPECT_FALSE(a.values[5].number.has_value());
+  EXPECT_TRUE(a.values[5].text == "true" || a.values[5].text == "false") << a.values[5].text;
   EXPECT_GE(factor, 0.7);
   EXPECT_LE(factor, 1.3);
   const rovsmc::Scenario scenario = rovsmc::sample_scenario(s, a);
   EXPECT_EQ(scenario.loop.plant.mass, 5.1 * factor);
   for (int j = 0; j < 4; ++j) {
-    EXPECT_EQ(scenario.loop.disturbance.amplitude[j], std::stod(a.values[1 + j]));
+    EXPECT_EQ(scenario.loop.disturbance.amplitude[j], a.values[1 + j].number.value());
   }
   EXPECT_EQ(scenario.simulation.duration, 1.0);
   // Another sample draws other values.
@@ -218,7 +224,7 @@ TEST(StudyFile, NominalVehicleKeysCanBeDrawnWhenTheBaseHasTheBlock) {
       parse(set + "samples: 2\nvary:\n  nominal_vehicle.mass: {scale_uniform: [0.9, 1.1]}\n");
   const rovsmc::Sample sample = rovsmc::draw_sample(s, 1);
   const rovsmc::Scenario scenario = rovsmc::sample_scenario(s, sample);
-  EXPECT_EQ(scenario.loop.nominal_vehicle->mass, 4 * std::stod(sample.values[0]));
+  EXPECT_EQ(scenario.loop.nominal_vehicle->mass, 4 * sample.values[0].number.value());
   EXPECT_EQ(scenario.loop.plant.mass, 5.1);
   // Drawing nominal_scale as well is the scenario's conflict: such a sample fails, named.
   const Study both = parse(set + "samples: 2\nvary:\n  nominal_scale: {uniform: [0.7, 1.3]}\n");
@@ -249,7 +255,7 @@ TEST(StudyFile, ALayoutsThrusterKeysAreDrawnAndSweptByName) {
   const rovsmc::Sample sample = rovsmc::draw_sample(s, 3);
   const rovsmc::Scenario scenario = rovsmc::sample_scenario(s, sample);
   EXPECT_EQ(scenario.loop.thrusters.layout[3].time_constant, 0.3);
-  EXPECT_EQ(scenario.loop.thrusters.layout[1].max_forward, base * std::stod(sample.values[1]));
+  EXPECT_EQ(scenario.loop.thrusters.layout[1].max_forward, base * sample.values[1].number.value());
   EXPECT_EQ(scenario.loop.thrusters.layout[0].max_forward, base);
   EXPECT_NE(
       error_of(set +
@@ -280,10 +286,16 @@ TEST(StudyFile, SweepIsAGridTimesSamples) {
   EXPECT_EQ(s.total_samples(), 12);
   EXPECT_EQ(s.sweep[0].values, (std::vector<std::string>{"0.6", "0.8", "1"}));
   // Row-major, the last key fastest; `samples` consecutive samples per grid point.
-  EXPECT_EQ(rovsmc::draw_sample(s, 0).values, (std::vector<std::string>{"0.6", "0.1"}));
-  EXPECT_EQ(rovsmc::draw_sample(s, 1).values, (std::vector<std::string>{"0.6", "0.1"}));
-  EXPECT_EQ(rovsmc::draw_sample(s, 2).values, (std::vector<std::string>{"0.6", "0.2"}));
-  EXPECT_EQ(rovsmc::draw_sample(s, 11).values, (std::vector<std::string>{"1", "0.2"}));
+  // A numeric sweep value: its text as written and the double the sample runs with.
+  using rovsmc::StudyValue;
+  using Values = std::vector<StudyValue>;
+  EXPECT_EQ(rovsmc::draw_sample(s, 0).values, (Values{{0.6, "0.6"}, {0.1, "0.1"}}));
+  EXPECT_EQ(rovsmc::draw_sample(s, 1).values, (Values{{0.6, "0.6"}, {0.1, "0.1"}}));
+  EXPECT_EQ(rovsmc::draw_sample(s, 2).values, (Values{{0.6, "0.6"}, {0.2, "0.2"}}));
+  EXPECT_EQ(rovsmc::draw_sample(s, 11).values, (Values{{1.0, "1"}, {0.2, "0.2"}}));
+  // A sweep over names: text only.
+  const Study vehicles = parse(kShort + "sweep:\n  vehicle: {values: [polaris, bluerov2_heavy]}\n");
+  EXPECT_EQ(rovsmc::draw_sample(vehicles, 1).values, (Values{{std::nullopt, "bluerov2_heavy"}}));
 }
 
 TEST(StudyFile, TheKernelsIntegratorCanBeSwept) {

@@ -13,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rovsmc/random.hpp"
@@ -134,10 +135,24 @@ Study parse_study(const std::string& text, const std::string& source_name,
 /// Reads and parses the study file at `path`. Throws StudyError.
 Study load_study(const std::string& path);
 
-/// One sample's values: the text of each value column, and the overrides that apply them.
+/// One drawn value of a sample (a value column's field): the number the sample ran with, where
+/// it ran with one (a draw, a scale factor, a sweep value or choice that is one plain number,
+/// the double its text reads as), and its text as runs.csv writes it (a draw: the shortest text
+/// that reads back as the number; a sweep value or choice: the YAML scalar as written). A name,
+/// a path or a list has text only.
+struct StudyValue {
+  std::optional<double> number;
+  std::string text;
+  bool operator==(const StudyValue&) const = default;
+};
+/// A sweep value's, choice's or runs.csv field's text as a StudyValue: with the number when the
+/// text is one plain number (digits, sign, point, exponent), as a sample runs with it.
+StudyValue study_value(std::string text);
+
+/// One sample's values, and the overrides that apply them.
 struct Sample {
   std::int64_t index = 0;
-  std::vector<std::string> values;     ///< per value_columns()
+  std::vector<StudyValue> values;      ///< per value_columns()
   std::vector<std::string> overrides;  ///< KEY=VALUE, applied after the study's `set`
   /// Per override, the doubles it sets (1, or 4 for a per-DOF key; empty: a name, as text).
   std::vector<std::vector<double>> numbers;
@@ -153,7 +168,7 @@ struct StudyRun {
     kInterrupted,  ///< stopped (or not started) because the study was interrupted
   };
   std::int64_t sample = 0;
-  std::vector<std::string> values;  ///< the sample's drawn values, per value_columns()
+  std::vector<StudyValue> values;  ///< the sample's drawn values, per value_columns()
   std::string controller;
   Status status = Status::kOk;
   std::string reason;  ///< why diverged, failed or interrupted
@@ -223,6 +238,14 @@ std::string runs_csv(const Study& study, const std::vector<StudyRun>& runs);
 /// that many and is empty after). Throws StudyError naming `source`, the line and the column.
 std::vector<StudyRun> read_runs_csv(const Study& study, const std::string& text,
                                     const std::string& source);
+/// Runs as a binary record (MPI ranks send theirs to rank 0): every field of every run, each
+/// double bit for bit (NaN payloads, infinities, -0) and every string byte for byte, integers
+/// and doubles little-endian. Not a file format: written and read by the same build.
+std::string encode_runs(const std::vector<StudyRun>& runs);
+/// The runs of encode_runs(). Checks the record against `study` (value count, controller,
+/// status, thruster count, no bytes missing or left over); throws StudyError naming `source`.
+std::vector<StudyRun> decode_runs(const Study& study, std::string_view bytes,
+                                  const std::string& source);
 /// Sorts runs by sample, then by the study's controller order (stable, deterministic).
 void sort_runs(const Study& study, std::vector<StudyRun>& runs);
 

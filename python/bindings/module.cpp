@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
+#include <algorithm>
 
 #include <filesystem>
 
@@ -295,23 +296,19 @@ struct PyStudy {
   }
 };
 
-// A value column as float64 when every value is a number, else as str.
+// A value column as float64 (the doubles the samples ran with) when every value has a number,
+// else as str (names, paths, lists: the text runs.csv writes).
 py::array value_column(const std::vector<StudyRun>& runs, std::size_t index) {
-  std::vector<double> numbers;
-  std::vector<std::string> texts;
-  bool numeric = true;
-  for (const StudyRun& run : runs) {
-    texts.push_back(run.values[index]);
-    if (!numeric) continue;
-    try {
-      std::size_t used = 0;
-      numbers.push_back(std::stod(texts.back(), &used));
-      numeric = used == texts.back().size();
-    } catch (const std::exception&) {
-      numeric = false;
-    }
+  const bool numeric = std::all_of(runs.begin(), runs.end(), [&](const StudyRun& run) {
+    return run.values[index].number.has_value();
+  });
+  if (numeric) {
+    std::vector<double> numbers;
+    for (const StudyRun& run : runs) numbers.push_back(*run.values[index].number);
+    return py::array(py::cast(numbers));
   }
-  if (numeric) return py::array(py::cast(numbers));
+  std::vector<std::string> texts;
+  for (const StudyRun& run : runs) texts.push_back(run.values[index].text);
   return py::module_::import("numpy").attr("array")(texts, "str");
 }
 
