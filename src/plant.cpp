@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "rovsmc/rk4.hpp"
+#include "rovsmc/time_grid.hpp"
 
 namespace rovsmc {
 
@@ -38,7 +39,7 @@ std::optional<std::int64_t> Plant::steps_in(double dt) const {
   const double n = dt / grid_.step();
   const double whole = std::round(n);
   // (Beyond 2^53 steps the count is not exact.)
-  if (!(whole >= 1.0 && whole <= 0x1p53) || std::abs(n - whole) > 1e-9 * n) return std::nullopt;
+  if (!(whole >= 1.0 && whole <= 0x1p53) || !whole_steps(n)) return std::nullopt;
   return static_cast<std::int64_t>(whole);
 }
 

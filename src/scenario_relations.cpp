@@ -12,6 +12,7 @@
 #include "rovsmc/scenario.hpp"
 #include "rovsmc/sensor.hpp"
 #include "rovsmc/thrusters.hpp"
+#include "rovsmc/time_grid.hpp"
 #include "rovsmc/vehicle.hpp"
 #include "scenario_fields.hpp"
 #include "scenario_reader.hpp"
@@ -88,17 +89,18 @@ void Reader::check_simulation(const SimulationSettings& s) const {
   }
 }
 
-// value = k step for an integer k, within a relative 1e-9 (the run has k steps of `step`).
+// value = k step for an integer k (whole_steps: the run has k steps of `step`).
 void Reader::check_multiple(std::string_view path, double value, double step) const {
   const double n = value / step;
-  if (std::abs(n - std::round(n)) <= 1e-9 * n) return;
+  if (whole_steps(n)) return;
   const double below = std::floor(n) * step;
   const double above = std::ceil(n) * step;
   std::string examples = below > 0.0 ? rounded(below) + " or " + rounded(above) : rounded(above);
-  fail_relation({path, "simulation.step"}, path,
-                number_text(value) + " is not an integer multiple of simulation.step = " +
-                    number_text(step) + " (" + rounded(n) + " steps)",
-                "an integer multiple of step (relative tolerance 1e-9), e.g. " + examples);
+  fail_relation(
+      {path, "simulation.step"}, path,
+      number_text(value) + " is not an integer multiple of simulation.step = " + number_text(step) +
+          " (" + rounded(n) + " steps)",
+      "an integer multiple of step (" + std::string(kWholeStepsRule) + "), e.g. " + examples);
 }
 
 // M = diag(m - X_udot, m - Y_vdot, m - Z_wdot, I_z - N_rdot) must be positive definite, for
@@ -213,7 +215,7 @@ void Reader::check_sampling(const Scenario& s) const {
     const double rate = c.sampling.rate_hz;
     const double n = 1.0 / (rate * h);  // steps per period
     const double whole = std::round(n);
-    if (!(whole >= 1.0) || std::abs(n - whole) > 1e-9 * n) {
+    if (!(whole >= 1.0) || !whole_steps(n)) {
       std::string nearest;
       if (n < 1.0) {
         nearest = rounded(1.0 / h);

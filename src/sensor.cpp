@@ -9,22 +9,18 @@
 
 #include "number_text.hpp"
 #include "rovsmc/random.hpp"
+#include "rovsmc/time_grid.hpp"
 #include "scenario_fields.hpp"
 
 namespace rovsmc {
 
 namespace {
 
-constexpr double kRelativeTolerance = 1e-9;
 // Sample periods and latencies longer than this many steps are refused (int64 step counts).
 constexpr double kMaxSteps = 1e15;
 
 using detail::rounded_text;
 using detail::shortest_text;
-
-bool near_integer(double n) {
-  return std::abs(n - std::round(n)) <= kRelativeTolerance * n;
-}
 
 }  // namespace
 
@@ -45,7 +41,7 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
   std::int64_t period = 1;
   if (p.rate_hz > 0.0) {
     const double n = 1.0 / p.rate_hz / step;  // plant steps per sample period
-    if (n < 1.0 - kRelativeTolerance) {
+    if (n < 1.0 - kWholeStepsTolerance) {
       return SensorProblem{"rate_hz",
                            shortest_text(p.rate_hz) + " is faster than one sample per " + h_text +
                                " (" + rounded_text(1.0 / step) + " Hz)",
@@ -57,15 +53,15 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
                                rounded_text(n) + " steps of " + h_text,
                            "a period of at most 1e15 steps"};
     }
-    if (!near_integer(n)) {
+    if (!whole_steps(n)) {
       const double faster = 1.0 / (std::ceil(n) * step);
       const double slower = 1.0 / (std::floor(n) * step);
       return SensorProblem{"rate_hz",
                            shortest_text(p.rate_hz) + " Hz has a period 1 / rate_hz of " +
                                rounded_text(n) + " steps of " + h_text + ", not a whole number",
                            "0 (a sample every plant step) or 1 / (n " + h_name +
-                               ") for an integer n >= 1 (relative tolerance 1e-9), e.g. " +
-                               rounded_text(faster) + " or " + rounded_text(slower)};
+                               ") for an integer n >= 1 (" + std::string(kWholeStepsRule) +
+                               "), e.g. " + rounded_text(faster) + " or " + rounded_text(slower)};
     }
     period = static_cast<std::int64_t>(std::llround(n));
   }
@@ -79,14 +75,14 @@ std::optional<SensorProblem> sensor_problem(const SensorParameters& p, double st
           shortest_text(p.latency) + " is too long: " + rounded_text(n) + " steps of " + h_text,
           "at most 1e15 steps"};
     }
-    if (!near_integer(n)) {
+    if (!whole_steps(n)) {
       const double below = std::floor(n) * step;
       const double above = std::ceil(n) * step;
       return SensorProblem{
           "latency",
           shortest_text(p.latency) + " is not an integer multiple of " + h_text + " (" +
               rounded_text(n) + " steps)",
-          "an integer multiple of " + h_name + " (relative tolerance 1e-9), e.g. " +
+          "an integer multiple of " + h_name + " (" + std::string(kWholeStepsRule) + "), e.g. " +
               (below > 0.0 ? rounded_text(below) + " or " : std::string()) + rounded_text(above)};
     }
     latency = static_cast<std::int64_t>(std::llround(n));

@@ -86,3 +86,22 @@ TEST(SimulationStop, NoRequestRunsToTheEnd) {
 }
 
 }  // namespace
+
+// The rule for an interval that is a whole number of steps (time_grid.hpp): the one the scenario
+// reader, the sensor and the Plant apply, and the text their messages give.
+TEST(WholeSteps, RuleAndItsTextAgree) {
+  using rovsmc::kWholeStepsRule;
+  using rovsmc::kWholeStepsTolerance;
+  using rovsmc::whole_steps;
+  const std::string text(kWholeStepsRule);
+  const std::string prefix = "relative tolerance ";
+  ASSERT_EQ(text.substr(0, prefix.size()), prefix);
+  EXPECT_EQ(std::stod(text.substr(prefix.size())), kWholeStepsTolerance);
+  EXPECT_TRUE(whole_steps(250000.0));
+  EXPECT_TRUE(whole_steps(0.3 / 0.1));  // 2.9999999999999996
+  EXPECT_TRUE(whole_steps(1000.0 * (1.0 + 0.9e-9)));
+  EXPECT_FALSE(whole_steps(1000.0 * (1.0 + 1.1e-9)));
+  EXPECT_FALSE(whole_steps(2.5));
+  EXPECT_FALSE(whole_steps(std::nan("")));
+  EXPECT_FALSE(whole_steps(std::numeric_limits<double>::infinity()));
+}

@@ -45,7 +45,7 @@ class Plant {
   }
 
   /// The number of steps of step() in `dt` [s], or nothing when dt is not a positive integer
-  /// multiple of it (relative tolerance 1e-9, the scenario's rule for its intervals).
+  /// multiple of it (whole_steps, time_grid.hpp: the scenario's rule for its intervals).
   std::optional<std::int64_t> steps_in(double dt) const;
 
   const ClosedLoop& loop() const { return loop_; }

@@ -9,6 +9,7 @@
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/metrics.hpp"
 #include "rovsmc/sampled_controller.hpp"
+#include "rovsmc/time_grid.hpp"
 
 namespace rovsmc {
 
@@ -98,25 +99,6 @@ SimulationResult simulate_run_time_body(const ClosedLoop& loop, const InitialCon
                                         const SimulationSettings& settings,
                                         LogSink* sink = nullptr);
 }  // namespace detail
-
-/// The time grid of step h: t_k = k / (1/h) when 1/h is an integer (so 0.001 prints as
-/// 0.001), k h otherwise. The choice is made once, at construction.
-class TimeGrid {
- public:
-  explicit TimeGrid(double h);
-  double step() const { return step_; }
-  double time(std::int64_t k) const {
-    return divide_ ? static_cast<double>(k) / rate_ : static_cast<double>(k) * step_;
-  }
-
- private:
-  double step_;
-  double rate_;  // round(1/h), used when divide_
-  bool divide_;
-};
-
-/// Time of step k on a grid of step h: TimeGrid(h).time(k).
-double grid_time(std::int64_t k, double h);
 
 /// The time signals (reference, disturbance) at the three stage times of RK4 step k on the
 /// grid t_k = grid_time(k, h): t_k, t_k + h/2 and t_k + h. simulate() takes them from here.

@@ -541,8 +541,8 @@ class PyPlant {
     const std::optional<std::int64_t> steps = plant_.steps_in(dt);
     if (!steps) {
       const std::string allowed = "; allowed: dt = n * simulation.step = n * " +
-                                  detail::shortest_text(h) +
-                                  " s, n = 1, 2, ... (relative tolerance 1e-9)";
+                                  detail::shortest_text(h) + " s, n = 1, 2, ... (" +
+                                  std::string(kWholeStepsRule) + ")";
       if (!std::isfinite(dt) || !(dt > 0.0) || dt / h > 0x1p53) {  // (2^53: steps_in's limit)
         throw py::value_error("Plant.step: dt = " + detail::shortest_text(dt) +
                               " s is out of range" + allowed);
