@@ -120,12 +120,13 @@ def boxplots(rows, summary, out, controllers):
         if log and all(np.nanmin(d) > 0 for d in data if np.isfinite(d).any()):
             ax.set_yscale("log")
         ax.set_title(label, fontsize=9)
+        # summary.json's spec_metrics: the metric each threshold bounds (the study's declaration)
         spec = summary.get("spec", {})
-        threshold = {"tracking_rms": "tracking_rms_max", "tracking_max": "tracking_max_max",
-                     "chattering": "chattering_max", "control_energy": "control_energy_max"}.get(name)
-        if threshold in spec:
-            ax.axhline(spec[threshold], color="tab:red", linestyle="--", linewidth=1, label="spec")
-            ax.legend(fontsize=8, loc="best")
+        for threshold, bounded in (summary.get("spec_metrics") or {}).items():
+            if bounded == metric_name and threshold in spec:
+                ax.axhline(spec[threshold], color="tab:red", linestyle="--", linewidth=1,
+                           label="spec")
+                ax.legend(fontsize=8, loc="best")
         ax.grid(True, axis="y", alpha=0.3)
     rates = ", ".join(
         f"{c}: {100 * summary['controllers'][c]['success_rate']:.1f} %"

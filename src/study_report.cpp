@@ -66,21 +66,6 @@ const std::array<MainMetric, 6>& main_metrics() {
 }
 constexpr std::size_t kMainMetricCount = 6;
 
-// A threshold of the study's spec: its key, its text in summary.md, the metric it bounds.
-struct SpecThreshold {
-  const char* key;
-  const char* text;
-  std::optional<double> StudySpec::*threshold;
-  const char* metric;
-};
-constexpr std::array<SpecThreshold, 4> kSpecThresholds{{
-    {"tracking_rms_max", "max-DOF tracking RMS", &StudySpec::tracking_rms_max, "tracking_rms"},
-    {"tracking_max_max", "max-DOF tracking max", &StudySpec::tracking_max_max, "tracking_max"},
-    {"chattering_max", "max-DOF chattering (tau total variation)", &StudySpec::chattering_max,
-     "tau_total_variation"},
-    {"control_energy_max", "control energy", &StudySpec::control_energy_max, "control_energy"},
-}};
-
 bool meets_spec(const StudySpec& spec, const StudyRun& run) {
   if (run.status != StudyRun::Status::kOk) return false;
   for (const SpecThreshold& t : kSpecThresholds) {
@@ -182,6 +167,12 @@ Json summary_document(const Study& study, const std::vector<StudyRun>& runs, boo
   Json& spec = j["spec"] = Json::object();
   for (const SpecThreshold& t : kSpecThresholds) {
     if (const std::optional<double>& v = study.spec.*t.threshold) spec[t.key] = *v;
+  }
+  // The metric each threshold set bounds (its maximum over the components): the figures'
+  // spec lines come from here, not from a copy of kSpecThresholds.
+  Json& spec_metrics = j["spec_metrics"] = Json::object();
+  for (const SpecThreshold& t : kSpecThresholds) {
+    if (study.spec.*t.threshold) spec_metrics[t.key] = t.metric;
   }
   Json& sweep = j["sweep"] = Json::array();
   for (const SweepKey& k : study.sweep) sweep.push_back(k.key);

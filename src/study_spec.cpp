@@ -82,8 +82,12 @@ constexpr std::array<std::string_view, 5> kDistributions = {"uniform", "normal",
 constexpr std::array<std::string_view, 6> kVaryKeys = {"uniform",       "normal",       "choice",
                                                        "scale_uniform", "scale_normal", "per_dof"};
 constexpr std::array<std::string_view, 4> kNormalKeys = {"mean", "std", "min", "max"};
-constexpr std::array<std::string_view, 4> kSpecKeys = {"tracking_rms_max", "tracking_max_max",
-                                                       "chattering_max", "control_energy_max"};
+// The spec's keys, as check_keys takes them: kSpecThresholds's.
+constexpr std::array<std::string_view, kSpecThresholds.size()> kSpecKeys = [] {
+  std::array<std::string_view, kSpecThresholds.size()> keys{};
+  for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = kSpecThresholds[i].key;
+  return keys;
+}();
 
 // Reads a study file's tree. Its messages are the scenario's: `FILE:LINE:COLUMN: KEY: ...`.
 class StudyReader : public NodeReader {
@@ -420,13 +424,12 @@ Distribution StudyReader::read_distribution(const Tree& spec, const std::string&
 void StudyReader::read_spec(const Tree& sp, StudySpec& spec) const {
   if (sp.kind != Tree::Kind::kMap) fail(sp.origin, "spec", "allowed: a map of thresholds");
   check_keys(sp, "spec", kSpecKeys);
-  std::optional<double>* thresholds[] = {&spec.tracking_rms_max, &spec.tracking_max_max,
-                                         &spec.chattering_max, &spec.control_energy_max};
-  for (std::size_t i = 0; i < kSpecKeys.size(); ++i) {
-    if (const Tree* t = sp.find(kSpecKeys[i])) {
-      const std::string path = "spec." + std::string(kSpecKeys[i]);
-      *thresholds[i] = number(*t, path);
-      if (!(**thresholds[i] >= 0.0)) fail(t->origin, path, "allowed: >= 0");
+  for (const SpecThreshold& t : kSpecThresholds) {
+    if (const Tree* node = sp.find(t.key)) {
+      const std::string path = "spec." + std::string(t.key);
+      std::optional<double>& threshold = spec.*t.threshold;
+      threshold = number(*node, path);
+      if (!(*threshold >= 0.0)) fail(node->origin, path, "allowed: >= 0");
     }
   }
 }

@@ -642,6 +642,22 @@ TEST(StudySummary, SuccessMeansOkAndEveryThresholdOnEveryDof) {
   EXPECT_EQ(tight["controllers"]["antsmc"]["success_rate"], 0.0);
 }
 
+TEST(StudySummary, NamesTheMetricEachThresholdBounds) {
+  const Study s = parse(kShort +
+                        "controllers: [antsmc]\nsamples: 1\n"
+                        "spec: {chattering_max: 1000, tracking_rms_max: 1}\n");
+  const auto json = nlohmann::json::parse(rovsmc::summary_json(s, rovsmc::run_sample(s, 0), false));
+  EXPECT_EQ(json["spec"]["chattering_max"], 1000.0);
+  EXPECT_EQ(
+      json["spec_metrics"],
+      nlohmann::json::parse(
+          R"({"tracking_rms_max": "tracking_rms", "chattering_max": "tau_total_variation"})"));
+  // Every threshold bounds a metric of the metric list (the figures look its columns up).
+  for (const rovsmc::SpecThreshold& t : rovsmc::kSpecThresholds) {
+    EXPECT_NE(rovsmc::find_metric(t.metric), nullptr) << t.key;
+  }
+}
+
 TEST(StudySummary, NamesTheMainMetricsFromTheMetricList) {
   const Study s = parse(kShort + "controllers: [antsmc]\nsamples: 1\n");
   const auto json = nlohmann::json::parse(rovsmc::summary_json(s, rovsmc::run_sample(s, 0), false));

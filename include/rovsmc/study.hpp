@@ -7,6 +7,7 @@
 // count, process count, shard or order of execution.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -84,6 +85,23 @@ struct StudySpec {
   std::optional<double> chattering_max;      ///< max_dof tau_total_variation [N/s, N m/s]
   std::optional<double> control_energy_max;  ///< control_energy [N^2 s]
 };
+
+/// A threshold of a spec, declared once: its key (in a study file's `spec` and summary.json's),
+/// its text in summary.md, its member, and the metric it bounds (the maximum over the metric's
+/// components; summary.json's `spec_metrics` names it for the figures).
+struct SpecThreshold {
+  const char* key;
+  const char* text;
+  std::optional<double> StudySpec::*threshold;
+  const char* metric;
+};
+inline constexpr std::array<SpecThreshold, 4> kSpecThresholds{{
+    {"tracking_rms_max", "max-DOF tracking RMS", &StudySpec::tracking_rms_max, "tracking_rms"},
+    {"tracking_max_max", "max-DOF tracking max", &StudySpec::tracking_max_max, "tracking_max"},
+    {"chattering_max", "max-DOF chattering (tau total variation)", &StudySpec::chattering_max,
+     "tau_total_variation"},
+    {"control_energy_max", "control energy", &StudySpec::control_energy_max, "control_energy"},
+}};
 
 /// The thrusters of one layout a study's samples can have: the base scenario's (key empty), or
 /// the one that value `value` of sweep or choice key `key` gives (a vehicle, a layout).

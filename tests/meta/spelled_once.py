@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """No source spells a declared name twice (issue 24, part 1).
 
-Every name table (`std::array<Named<T>, N> kNAME{{{"name", T::value}, ...}}`, names.hpp) is
+Every name table (`std::array<Named<T>, N> kNAME{{{"name", T::value}, ...}}`, names.hpp, and
+the study spec's `std::array<SpecThreshold, N> kSpecThresholds{{{"key", ...}, ...}}`) is
 found in include/ and src/, and each of its names must appear as a string literal ("name") in
 the code of src/, include/ and app/ exactly once: in its table. Comments are not code. The
 per-DOF axis names are checked the same way as a sequence. Run by ctest (`spelled_once`, label
@@ -47,7 +48,10 @@ def code_of(text):
 
 
 code = {p: code_of(p.read_text()) for p in sources}
-table_re = re.compile(r"std::array<Named<([\w:]+)>,\s*\w+>\s+(k\w+)\{\{(.*?)\}\};", re.S)
+# The tables of names: Named<T> arrays, and the declarations whose first member is a key
+# (SpecThreshold: a study spec's keys).
+table_re = re.compile(r"std::array<(Named<[\w:]+>|SpecThreshold),\s*\w+>\s+(k\w+)\{\{(.*?)\}\};",
+                      re.S)
 entry_re = re.compile(r'\{\s*"([^"]+)"\s*,')
 names = {}
 for path, text in code.items():
