@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "messages.hpp"
 #include "rovsmc/scenario.hpp"
+#include "rovsmc/study.hpp"
 #include "study_command.hpp"
 #include "tune_command.hpp"
 
@@ -209,7 +210,8 @@ void add_study_commands(CLI::App& app, Commands& c) {
       "DIR/runs.csv, DIR/summary.json, DIR/summary.md, DIR/figures (docs/studies.md)");
   CLI::App& study = *c.study_cmd;
   study.add_option("FILE", c.study.file, "Study YAML file");
-  study.add_option("--samples", c.study.samples, "Override the study file's sample count, N >= 1");
+  study.add_option("--samples", c.study.samples,
+                   "Override the study file's sample count, " + rovsmc::kStudySamples.allowed());
   study.add_option("--threads", c.study.threads,
                    "Worker threads (default: every core; at most one per core and sample)");
   study.add_option("--out", c.study.out_dir, "Output directory")->capture_default_str();

@@ -176,9 +176,9 @@ Invocation load(const StudyOptions& options) {
   Invocation run;
   run.study = load_study(options.file);
   if (options.samples != StudyOptions::kSamplesOfTheFile) {
-    if (options.samples < 1) {
+    if (!kStudySamples.accepts(static_cast<double>(options.samples))) {
       throw StudyError("--samples " + std::to_string(options.samples) +
-                       ": out of range; allowed: N >= 1");
+                       ": out of range; allowed: " + kStudySamples.allowed());
     }
     run.study.samples = options.samples;
   }

@@ -11,7 +11,7 @@ struct StudyOptions {
   /// `samples` when --samples is not given: the study file's count.
   static constexpr long long kSamplesOfTheFile = std::numeric_limits<long long>::min();
   std::string file;
-  long long samples = kSamplesOfTheFile;  ///< N >= 1
+  long long samples = kSamplesOfTheFile;  ///< kStudySamples's range (study.hpp)
   int threads = 0;  ///< 0: every hardware thread; clamped to the hardware threads and samples
   std::string out_dir = "results/study";
   std::string shard;  ///< "I/N", empty for all samples

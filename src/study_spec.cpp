@@ -161,10 +161,17 @@ Study StudyReader::study(const Tree& root, const std::string& text) {
     study.keep_worst = static_cast<int>(*v);
   if (const Tree* sw = root.find("sweep")) read_sweep(*sw, study);
   if (const Tree* va = root.find("vary")) read_vary(*va, study);
-  if (const auto v = integer("samples", 1, 1e7, "10000000")) {
+  const auto count = [&](const char* key, const SampleCountRule& rule) -> std::optional<double> {
+    const Tree* n = root.find(key);
+    if (n == nullptr) return std::nullopt;
+    return number(
+        *n, key, [&](double v) { return rule.accepts(v); }, rule.allowed());
+  };
+  if (const auto v = count("samples", kStudySamples)) {
     study.samples = static_cast<std::int64_t>(*v);
   } else {
-    study.samples = study.sweep.empty() ? 100 : 1;
+    study.samples =
+        study.sweep.empty() ? kStudySamples.fallback : kStudySamples.fallback_with_sweep;
   }
   if (const Tree* sp = root.find("spec")) read_spec(*sp, study.spec);
   return study;

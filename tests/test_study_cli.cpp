@@ -329,12 +329,13 @@ TEST(StudyCli, BadInputExitsTwoWithTheLocation) {
   const fs::path study = study_file(dir);
   EXPECT_EQ(rovsmc("study " + study.string() + " --shard 3/2").status, 2);
   // --samples 0 and -1 are refused alike (0 once silently meant the file's count).
-  for (const char* n : {"0", "-1"}) {
+  // So is more than the file's `samples` takes (the same rule: kStudySamples).
+  for (const char* n : {"0", "-1", "10000001"}) {
     const Result samples = rovsmc("study " + study.string() + " --samples " + n);
     EXPECT_EQ(samples.status, 2);
-    EXPECT_NE(
-        samples.output.find(std::string("--samples ") + n + ": out of range; allowed: N >= 1"),
-        std::string::npos)
+    EXPECT_NE(samples.output.find(std::string("--samples ") + n +
+                                  ": out of range; allowed: an integer 1..10000000"),
+              std::string::npos)
         << samples.output;
   }
   const Result threads = rovsmc("study " + study.string() + " --threads -3");

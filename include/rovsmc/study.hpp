@@ -9,6 +9,7 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -103,6 +104,23 @@ inline constexpr std::array<SpecThreshold, 4> kSpecThresholds{{
     {"control_energy_max", "control energy", &StudySpec::control_energy_max, "control_energy"},
 }};
 
+/// A study's sample count, declared once: the file's `samples` (its default, range and
+/// message) and `rovsmc study --samples` (its range, message and help) read it.
+struct SampleCountRule {
+  std::int64_t fallback;             ///< without a sweep: the total
+  std::int64_t fallback_with_sweep;  ///< with a sweep: per grid point
+  std::int64_t min, max;
+  /// A whole number in [min, max] (a file's number, or --samples's).
+  bool accepts(double n) const {
+    return n >= static_cast<double>(min) && n <= static_cast<double>(max) && n == std::floor(n);
+  }
+  /// "an integer MIN..MAX", as the messages say it.
+  std::string allowed() const {
+    return "an integer " + std::to_string(min) + ".." + std::to_string(max);
+  }
+};
+inline constexpr SampleCountRule kStudySamples{100, 1, 1, 10'000'000};
+
 /// The thrusters of one layout a study's samples can have: the base scenario's (key empty), or
 /// the one that value `value` of sweep or choice key `key` gives (a vehicle, a layout).
 struct StudyLayout {
@@ -118,7 +136,8 @@ struct Study {
   std::string base_text;  ///< its text (empty for the built-in one)
   std::vector<std::string> set;          ///< fixed overrides, KEY=VALUE
   std::vector<std::string> controllers;  ///< to run, in order
-  std::int64_t samples = 100;            ///< without sweep: the total; with sweep: per grid point
+  std::int64_t samples =
+      kStudySamples.fallback;  ///< without sweep: the total; with sweep: per grid point
   std::uint64_t seed = 1;
   std::vector<VaryKey> vary;
   std::vector<SweepKey> sweep;  ///< 0, 1 or 2 keys; grid in row-major order (last key fastest)
