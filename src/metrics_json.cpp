@@ -2,12 +2,15 @@
 
 #include "json_documents.hpp"
 #include "json_text.hpp"
+#include "scenario_fields.hpp"
 
 namespace rovsmc {
 
 namespace {
 
+using detail::Field;
 using detail::Json;
+using detail::metric_settings_fields;
 
 Json sampling_json(const ControllerSampling& sampling, const SimulationSettings& settings) {
   if (!sampling.sampled()) return {{"mode", "continuous"}};
@@ -15,6 +18,18 @@ Json sampling_json(const ControllerSampling& sampling, const SimulationSettings&
           {"rate_hz", sampling.rate_hz},
           {"substeps", sampling.resolved_substeps(settings.step)},
           {"integrator", name(sampling.integrator)}};
+}
+
+// The settings the metrics depend on, from the schema's list (their keys and order).
+Json settings_json(const SimulationSettings& settings) {
+  struct Numbers {
+    Json& out;
+    void number(const Field& f, double v) { out[std::string(f.key)] = v; }
+  };
+  Json j = Json::object();
+  Numbers numbers{j};
+  metric_settings_fields(numbers, settings);
+  return j;
 }
 
 Json run_json(const RunRecord& run, const SimulationSettings& settings) {
@@ -54,12 +69,7 @@ Json metrics_document(const std::vector<RunRecord>& runs, const SimulationSettin
     j["vehicle"] = {{"thrusters", list}};
   }
   if (boundary_layer) j["boundary_layer"] = *boundary_layer;
-  j["settings"] = {{"duration", settings.duration},
-                   {"step", settings.step},
-                   {"log_interval", settings.log_interval},
-                   {"settling_time", settings.settling_time},
-                   {"convergence_band", settings.convergence_band},
-                   {"observer_convergence_band", settings.observer_convergence_band}};
+  j["settings"] = settings_json(settings);
   Json& controllers = j["controllers"] = Json::object();
   for (const RunRecord& run : runs) controllers[run.name] = run_json(run, settings);
   j["metric_schema"] = metric_schema_json(runs.empty() ? Metrics() : runs.front().result.metrics);

@@ -238,8 +238,10 @@ class RangeCheck {
 // ---------------------------------------------------------------------------------------------
 // The lists, in file order.
 
+/// The settings a run's metrics depend on, first in the simulation section's list: metrics.json's
+/// `settings` block is written from this list (metrics_json.cpp), every one a number.
 template <class A, either<SimulationSettings> S>
-void fields(A& a, S& s) {
+void metric_settings_fields(A& a, S& s) {
   a.number({"duration", "s", kPositive, "length of the run"}, s.duration);
   a.number({"step", "s", kPositive, "fixed RK4 step (Section IV)"}, s.step);
   a.number({"log_interval", "s", kPositive, "time between log rows, a multiple of step"},
@@ -250,6 +252,11 @@ void fields(A& a, S& s) {
            s.convergence_band);
   a.number({"observer_convergence_band", "m, rad", kPositive, "|eta - eta_hat| band"},
            s.observer_convergence_band);
+}
+
+template <class A, either<SimulationSettings> S>
+void fields(A& a, S& s) {
+  metric_settings_fields(a, s);
   a.number({"divergence_limit", "", kPositive, "a state component beyond this stops the run"},
            s.divergence_limit);
   a.flag({"log_commands", "", kAnyFinite,
