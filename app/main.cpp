@@ -9,6 +9,7 @@
 #include "rovsmc/scenario.hpp"
 #include "rovsmc/study.hpp"
 #include "study_command.hpp"
+#include "tune.hpp"
 #include "tune_command.hpp"
 
 namespace {
@@ -243,7 +244,8 @@ void add_tune_command(CLI::App& app, Commands& c) {
                   "Worker threads per evaluation (default: every core; at most one per sample)");
   tune.add_option("--out", c.tune.out_dir, "Output directory")->capture_default_str();
   tune.add_option("--max-evaluations", c.tune.max_evaluations,
-                  "Override the file's optimizer.max_evaluations, N >= 1");
+                  "Override the file's " + std::string(rovsmc::max_evaluations_key().path) + ", " +
+                      std::string(rovsmc::max_evaluations_key().allowed));
   tune.add_flag("--no-plots", c.tune.no_plots, "Do not draw DIR/figures");
   tune.add_flag("--keys", c.tune.keys,
                 "Print every tuning file key with its default and allowed values as Markdown "

@@ -60,9 +60,9 @@ int tune_command(const TuneCommandOptions& options) {
                         ": out of range; allowed: 0 (every core) or N >= 1");
     }
     if (options.max_evaluations != TuneCommandOptions::kEvaluationsOfTheFile &&
-        options.max_evaluations < 1) {
+        !max_evaluations_key().accepts(static_cast<double>(options.max_evaluations))) {
       throw TuningError("--max-evaluations " + std::to_string(options.max_evaluations) +
-                        ": out of range; allowed: N >= 1");
+                        ": out of range; allowed: " + std::string(max_evaluations_key().allowed));
     }
     tuning = load_tuning(options.file);
   } catch (const TuningError& e) {

@@ -31,8 +31,11 @@ class TuningError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+struct Tuning;
+
 /// A key of the tuning file, declared once: check_keys, the messages and the key table of
-/// docs/tuning.md (tuning_keys_markdown) are made from this list.
+/// docs/tuning.md (tuning_keys_markdown) are made from this list; so is the reading of each
+/// number key (its range, its message's allowed text and where it goes: `accepts`, `set`).
 struct TuningKeyInfo {
   /// "optimizer.algorithm"; KEY stands for a tuned scenario key, and objective.X and
   /// constraints.X are the keys of each term or constraint.
@@ -40,8 +43,13 @@ struct TuningKeyInfo {
   std::string_view fallback;  ///< the default ("" when required)
   std::string_view allowed;
   std::string_view description;
+  /// A number key of the file itself (not a term's): the values it takes, and where it goes.
+  bool (*accepts)(double) = nullptr;
+  void (*set)(Tuning&, double) = nullptr;
 };
 std::span<const TuningKeyInfo> tuning_keys();
+/// optimizer.max_evaluations's entry (`rovsmc tune --max-evaluations` takes what it takes).
+const TuningKeyInfo& max_evaluations_key();
 /// The table of every tuning file key (docs/tuning.md, `rovsmc tune --keys`).
 std::string tuning_keys_markdown();
 

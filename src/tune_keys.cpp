@@ -4,6 +4,8 @@
 #include <nlopt.hpp>
 
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
@@ -13,6 +15,17 @@
 namespace rovsmc {
 
 namespace {
+
+// Where the number keys go, and the whole numbers' ranges.
+bool integer_in(double v, double lo, double hi) {
+  return v >= lo && v <= hi && v == std::floor(v);
+}
+void set_count(Tuning& t, double v) {
+  t.study.samples = static_cast<std::int64_t>(v);
+}
+void set_max_evaluations(Tuning& t, double v) {
+  t.max_evaluations = static_cast<std::int64_t>(v);
+}
 
 // Every key of a tuning file. The sections' allowed keys are taken from the paths.
 constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
@@ -34,10 +47,15 @@ constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
     {"samples", "one sample, no draws", "a map of the keys below",
      "the vehicles the gains are judged on"},
     {"samples.count", "16 with vary, else 1", "an integer 1..100000",
-     "tuning samples: sample indices 0 .. count-1"},
+     "tuning samples: sample indices 0 .. count-1",
+     [](double v) { return integer_in(v, 1, 100000); }, set_count},
     {"samples.held_out", "0", "an integer 0..1000000",
-     "held-out samples: indices count .. count+held_out-1, other draws of the same vary"},
-    {"samples.seed", "1", "an integer 0..2^53", "the draws' seed (as a study's)"},
+     "held-out samples: indices count .. count+held_out-1, other draws of the same vary",
+     [](double v) { return integer_in(v, 0, 1000000); },
+     [](Tuning& t, double v) { t.held_out = static_cast<std::int64_t>(v); }},
+    {"samples.seed", "1", "an integer 0..2^53", "the draws' seed (as a study's)",
+     [](double v) { return integer_in(v, 0, 9007199254740992.0); },
+     [](Tuning& t, double v) { t.study.seed = static_cast<std::uint64_t>(v); }},
     {"samples.vary", "none", "a study file's vary map (docs/studies.md)",
      "the keys drawn per sample and their distributions"},
     {"objective", "required", "a term (map) or a non-empty list of terms",
@@ -54,22 +72,32 @@ constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
     {"constraint_handling", "penalty", "penalty or optimizer",
      "penalty: added to the score; optimizer: NLopt's inequality constraints (cobyla, isres)"},
     {"penalty", "100", "a finite number > 0",
-     "score per unit of normalized violation, (aggregate - max) / |max|"},
+     "score per unit of normalized violation, (aggregate - max) / |max|",
+     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.penalty = v; }},
     {"failure_penalty", "1000", "a finite number > 0",
-     "score per failed (diverged) fraction of the samples; twice it when none ran"},
+     "score per failed (diverged) fraction of the samples; twice it when none ran",
+     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.failure_penalty = v; }},
     {"optimizer.algorithm", "bobyqa", "bobyqa, cobyla, subplex, nelder_mead, direct_l, crs2, isres",
      "the NLopt algorithm (docs/tuning.md, Algorithms)"},
-    {"optimizer.max_evaluations", "100", "an integer 1..1000000 (--max-evaluations)",
-     "budget of evaluations (each runs every tuning sample), the start included"},
+    {"optimizer.max_evaluations", "100", "an integer 1..1000000",
+     "budget of evaluations (each runs every tuning sample), the start included; "
+     "--max-evaluations overrides it",
+     [](double v) { return integer_in(v, 1, 1000000); }, set_max_evaluations},
     {"optimizer.max_time", "0 (none)", "a number >= 0 [s]",
-     "budget of wall time; the evaluations done then depend on the machine"},
-    {"optimizer.seed", "1", "an integer 0..2^32-1", "NLopt's random numbers (crs2, isres)"},
+     "budget of wall time; the evaluations done then depend on the machine",
+     [](double v) { return v >= 0.0; }, [](Tuning& t, double v) { t.max_time = v; }},
+    {"optimizer.seed", "1", "an integer 0..2^32-1", "NLopt's random numbers (crs2, isres)",
+     [](double v) { return integer_in(v, 0, 4294967295.0); },
+     [](Tuning& t, double v) { t.optimizer_seed = static_cast<std::uint64_t>(v); }},
     {"optimizer.x_tolerance", "1e-4", "0 <= x_tolerance < 1",
-     "stop when a step changes every normalized coordinate by less (local algorithms)"},
+     "stop when a step changes every normalized coordinate by less (local algorithms)",
+     [](double v) { return v >= 0.0 && v < 1.0; }, [](Tuning& t, double v) { t.x_tolerance = v; }},
     {"optimizer.initial_step", "0.1", "0 < initial_step <= 1",
-     "the local algorithms' first step, in normalized coordinates"},
+     "the local algorithms' first step, in normalized coordinates",
+     [](double v) { return v > 0.0 && v <= 1.0; }, [](Tuning& t, double v) { t.initial_step = v; }},
     {"optimizer.population", "0 (NLopt's default)", "an integer 0..100000",
-     "crs2, isres: the population"},
+     "crs2, isres: the population", [](double v) { return integer_in(v, 0, 100000); },
+     [](Tuning& t, double v) { t.population = static_cast<int>(v); }},
 }};
 
 std::span<const TuningKeyInfo> all_keys() {
@@ -102,6 +130,15 @@ std::string cell(std::string_view s) {
 
 std::span<const TuningKeyInfo> tuning_keys() {
   return all_keys();
+}
+
+const TuningKeyInfo& max_evaluations_key() {
+  static constexpr std::size_t kAt = [] {
+    std::size_t i = 0;
+    while (kTuningKeys[i].set != set_max_evaluations) ++i;  // out of the table: not a constant
+    return i;
+  }();
+  return kTuningKeys[kAt];
 }
 
 std::string tuning_keys_markdown() {

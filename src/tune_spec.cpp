@@ -70,10 +70,23 @@ class TuningReader : public NodeReader {
     return NodeReader::number(node, path, Rule{[](double) { return true; }, ""});
   }
   using NodeReader::number;  // with `accepts` and `allowed`
-  double integer(const Tree& node, const std::string& path, double lo, double hi,
-                 const std::string& allowed) const {
-    return number(
-        node, path, [&](double v) { return v >= lo && v <= hi && v == std::floor(v); }, allowed);
+  // The number keys of the key table directly in `section` ("" for the top) that `node`
+  // gives, read with the table's range and allowed text into `t`.
+  void read_numbers(const Tree& node, std::string_view section, Tuning& t) const {
+    for (const TuningKeyInfo& k : tuning_keys()) {
+      std::string_view name = k.path;
+      if (!section.empty()) {
+        if (!name.starts_with(section) || name.size() <= section.size() ||
+            name[section.size()] != '.') {
+          continue;
+        }
+        name.remove_prefix(section.size() + 1);
+      }
+      if (k.set == nullptr || name.find('.') != std::string_view::npos) continue;
+      if (const Tree* v = node.find(name)) {
+        k.set(t, number(*v, std::string(k.path), k.accepts, std::string(k.allowed)));
+      }
+    }
   }
   void section(const Tree& node, const std::string& path) const {
     if (node.kind != Tree::Kind::kMap) fail(node.origin, path, "allowed: a map");
@@ -125,11 +138,7 @@ Tuning TuningReader::tuning(const Tree& root, const std::string& text) {
                      ? Tuning::Handling::kOptimizer
                      : Tuning::Handling::kPenalty;
   }
-  const auto positive = [](double v) { return v > 0.0; };
-  if (const Tree* p = root.find("penalty")) t.penalty = number(*p, "penalty", positive, "> 0");
-  if (const Tree* p = root.find("failure_penalty")) {
-    t.failure_penalty = number(*p, "failure_penalty", positive, "> 0");
-  }
+  read_numbers(root, "", t);
   t.algorithm = &tuning_algorithms()[0];
   if (const Tree* o = root.find("optimizer")) read_optimizer(*o, t);
   if (t.handling == Tuning::Handling::kOptimizer) {
@@ -281,20 +290,9 @@ TunedKey TuningReader::read_tuned_key(const Key& k, const Tree& spec, const Tuni
 
 void TuningReader::read_samples(const Tree& node, Tuning& t) const {
   section(node, "samples");
-  if (const Tree* v = node.find("seed")) {
-    t.study.seed = static_cast<std::uint64_t>(
-        integer(*v, "samples.seed", 0, 9007199254740992.0, "an integer 0..2^53"));
-  }
   if (const Tree* v = node.find("vary")) read_vary(*v, source(), "samples.vary", t.study);
   t.study.samples = t.study.vary.empty() ? 1 : 16;
-  if (const Tree* v = node.find("count")) {
-    t.study.samples =
-        static_cast<std::int64_t>(integer(*v, "samples.count", 1, 100000, "an integer 1..100000"));
-  }
-  if (const Tree* v = node.find("held_out")) {
-    t.held_out = static_cast<std::int64_t>(
-        integer(*v, "samples.held_out", 0, 1000000, "an integer 0..1000000"));
-  }
+  read_numbers(node, "samples", t);  // count, held_out, seed
 }
 
 MetricSelector TuningReader::read_metric(const Tree& node, const std::string& path,
@@ -424,32 +422,7 @@ void TuningReader::read_optimizer(const Tree& node, Tuning& t) const {
       if (x.name == name) t.algorithm = &x;
     }
   }
-  if (const Tree* v = node.find("max_evaluations")) {
-    t.max_evaluations = static_cast<std::int64_t>(
-        integer(*v, "optimizer.max_evaluations", 1, 1000000, "an integer 1..1000000"));
-  }
-  if (const Tree* v = node.find("max_time")) {
-    t.max_time = number(
-        *v, "optimizer.max_time", [](double x) { return x >= 0.0; }, ">= 0 (0: none)");
-  }
-  if (const Tree* v = node.find("seed")) {
-    t.optimizer_seed = static_cast<std::uint64_t>(
-        integer(*v, "optimizer.seed", 0, 4294967295.0, "an integer 0..2^32-1"));
-  }
-  if (const Tree* v = node.find("x_tolerance")) {
-    t.x_tolerance = number(
-        *v, "optimizer.x_tolerance", [](double x) { return x >= 0.0 && x < 1.0; },
-        "0 <= x_tolerance < 1");
-  }
-  if (const Tree* v = node.find("initial_step")) {
-    t.initial_step = number(
-        *v, "optimizer.initial_step", [](double x) { return x > 0.0 && x <= 1.0; },
-        "0 < initial_step <= 1");
-  }
-  if (const Tree* v = node.find("population")) {
-    t.population =
-        static_cast<int>(integer(*v, "optimizer.population", 0, 100000, "an integer 0..100000"));
-  }
+  read_numbers(node, "optimizer", t);  // max_evaluations, max_time, seed, ...
 }
 
 }  // namespace

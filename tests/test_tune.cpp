@@ -247,6 +247,16 @@ TEST(TuneFile, BadFilesNameTheKey) {
       {"algorithm: cobyla", "algorithm: bobyqa",
        "constraint_handling: optimizer: bobyqa takes no constraints; allowed: penalty, or "
        "optimizer.algorithm cobyla or isres"},
+      // The number keys: the key table's range and allowed text.
+      {"max_evaluations: 40", "max_evaluations: 40.5",
+       "test.yaml:16:49: optimizer.max_evaluations: 40.5 is out of range; allowed: an integer "
+       "1..1000000"},
+      {"  count: 2\n", "  count: 0\n",
+       "test.yaml:7:10: samples.count: 0 is out of range; allowed: an integer 1..100000"},
+      {"  seed: 5\n", "  seed: 5\n  held_out: -1\n",
+       "test.yaml:9:13: samples.held_out: -1 is out of range; allowed: an integer 0..1000000"},
+      {"max_evaluations: 40", "max_evaluations: 40, x_tolerance: 1",
+       "optimizer.x_tolerance: 1 is out of range; allowed: 0 <= x_tolerance < 1"},
       {"scale: log, start: 0.06", "scale: log, start: 2",
        "tune.controllers.ntsmc.law.boundary_layer.start: start 2 is outside [min, max]; "
        "allowed: [0.05, 1]"},
@@ -264,7 +274,10 @@ TEST(TuneFile, KeyTableIsTheDeclaration) {
   const std::string table = tuning_keys_markdown();
   for (const TuningKeyInfo& k : tuning_keys()) {
     EXPECT_NE(table.find("| `" + std::string(k.path) + "` |"), std::string::npos) << k.path;
+    // A number key is read by its entry: both its range and where it goes, or neither.
+    EXPECT_EQ(k.accepts == nullptr, k.set == nullptr) << k.path;
   }
+  EXPECT_EQ(max_evaluations_key().path, "optimizer.max_evaluations");
 }
 
 }  // namespace

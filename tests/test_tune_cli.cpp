@@ -162,12 +162,13 @@ TEST(TuneCli, BadTuningFilesExitTwoNamingTheKey) {
     EXPECT_NE(r.output.find((dir / "tuning.yaml").string() + ":"), std::string::npos) << r.output;
   }
   EXPECT_FALSE(fs::exists(dir / "o" / "tuned.yaml"));
-  for (const char* n : {"0", "-1"}) {
+  // The file's optimizer.max_evaluations's range, and its text (the key table's).
+  for (const char* n : {"0", "-1", "1000001"}) {
     const auto r = rovsmc("tune " + write(dir, good).string() + " --max-evaluations " + n);
     EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_NE(
-        r.output.find("--max-evaluations " + std::string(n) + ": out of range; allowed: N >= 1"),
-        std::string::npos)
+    EXPECT_NE(r.output.find("--max-evaluations " + std::string(n) +
+                            ": out of range; allowed: an integer 1..1000000"),
+              std::string::npos)
         << r.output;
   }
 }
