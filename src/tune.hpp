@@ -46,6 +46,10 @@ struct TuningKeyInfo {
   /// A number key of the file itself (not a term's): the values it takes, and where it goes.
   bool (*accepts)(double) = nullptr;
   void (*set)(Tuning&, double) = nullptr;
+  /// Where set but for samples.count (its default depends on samples.vary): the value, of
+  /// which a default Tuning's (the struct's in-class default) is the key's default; `fallback`
+  /// is then only a note after it in the table ("(none)"), or empty.
+  double (*get)(const Tuning&) = nullptr;
 };
 std::span<const TuningKeyInfo> tuning_keys();
 /// optimizer.max_evaluations's entry (`rovsmc tune --max-evaluations` takes what it takes).

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "rovsmc/output_file.hpp"
 #include "tune.hpp"
 
 namespace rovsmc {
@@ -49,13 +50,15 @@ constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
     {"samples.count", "16 with vary, else 1", "an integer 1..100000",
      "tuning samples: sample indices 0 .. count-1",
      [](double v) { return integer_in(v, 1, 100000); }, set_count},
-    {"samples.held_out", "0", "an integer 0..1000000",
+    {"samples.held_out", "", "an integer 0..1000000",
      "held-out samples: indices count .. count+held_out-1, other draws of the same vary",
      [](double v) { return integer_in(v, 0, 1000000); },
-     [](Tuning& t, double v) { t.held_out = static_cast<std::int64_t>(v); }},
-    {"samples.seed", "1", "an integer 0..2^53", "the draws' seed (as a study's)",
+     [](Tuning& t, double v) { t.held_out = static_cast<std::int64_t>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.held_out); }},
+    {"samples.seed", "", "an integer 0..2^53", "the draws' seed (as a study's)",
      [](double v) { return integer_in(v, 0, 9007199254740992.0); },
-     [](Tuning& t, double v) { t.study.seed = static_cast<std::uint64_t>(v); }},
+     [](Tuning& t, double v) { t.study.seed = static_cast<std::uint64_t>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.study.seed); }},
     {"samples.vary", "none", "a study file's vary map (docs/studies.md)",
      "the keys drawn per sample and their distributions"},
     {"objective", "required", "a term (map) or a non-empty list of terms",
@@ -71,33 +74,41 @@ constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
     {"constraints.max", "required", "a finite number", "the bound"},
     {"constraint_handling", "penalty", "penalty or optimizer",
      "penalty: added to the score; optimizer: NLopt's inequality constraints (cobyla, isres)"},
-    {"penalty", "100", "a finite number > 0",
+    {"penalty", "", "a finite number > 0",
      "score per unit of normalized violation, (aggregate - max) / |max|",
-     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.penalty = v; }},
-    {"failure_penalty", "1000", "a finite number > 0",
+     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.penalty = v; },
+     [](const Tuning& t) { return t.penalty; }},
+    {"failure_penalty", "", "a finite number > 0",
      "score per failed (diverged) fraction of the samples; twice it when none ran",
-     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.failure_penalty = v; }},
+     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.failure_penalty = v; },
+     [](const Tuning& t) { return t.failure_penalty; }},
     {"optimizer.algorithm", "bobyqa", "bobyqa, cobyla, subplex, nelder_mead, direct_l, crs2, isres",
      "the NLopt algorithm (docs/tuning.md, Algorithms)"},
-    {"optimizer.max_evaluations", "100", "an integer 1..1000000",
+    {"optimizer.max_evaluations", "", "an integer 1..1000000",
      "budget of evaluations (each runs every tuning sample), the start included; "
      "--max-evaluations overrides it",
-     [](double v) { return integer_in(v, 1, 1000000); }, set_max_evaluations},
-    {"optimizer.max_time", "0 (none)", "a number >= 0 [s]",
+     [](double v) { return integer_in(v, 1, 1000000); }, set_max_evaluations,
+     [](const Tuning& t) { return static_cast<double>(t.max_evaluations); }},
+    {"optimizer.max_time", "(none)", "a number >= 0 [s]",
      "budget of wall time; the evaluations done then depend on the machine",
-     [](double v) { return v >= 0.0; }, [](Tuning& t, double v) { t.max_time = v; }},
-    {"optimizer.seed", "1", "an integer 0..2^32-1", "NLopt's random numbers (crs2, isres)",
+     [](double v) { return v >= 0.0; }, [](Tuning& t, double v) { t.max_time = v; },
+     [](const Tuning& t) { return t.max_time; }},
+    {"optimizer.seed", "", "an integer 0..2^32-1", "NLopt's random numbers (crs2, isres)",
      [](double v) { return integer_in(v, 0, 4294967295.0); },
-     [](Tuning& t, double v) { t.optimizer_seed = static_cast<std::uint64_t>(v); }},
-    {"optimizer.x_tolerance", "1e-4", "0 <= x_tolerance < 1",
+     [](Tuning& t, double v) { t.optimizer_seed = static_cast<std::uint64_t>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.optimizer_seed); }},
+    {"optimizer.x_tolerance", "", "0 <= x_tolerance < 1",
      "stop when a step changes every normalized coordinate by less (local algorithms)",
-     [](double v) { return v >= 0.0 && v < 1.0; }, [](Tuning& t, double v) { t.x_tolerance = v; }},
-    {"optimizer.initial_step", "0.1", "0 < initial_step <= 1",
+     [](double v) { return v >= 0.0 && v < 1.0; }, [](Tuning& t, double v) { t.x_tolerance = v; },
+     [](const Tuning& t) { return t.x_tolerance; }},
+    {"optimizer.initial_step", "", "0 < initial_step <= 1",
      "the local algorithms' first step, in normalized coordinates",
-     [](double v) { return v > 0.0 && v <= 1.0; }, [](Tuning& t, double v) { t.initial_step = v; }},
-    {"optimizer.population", "0 (NLopt's default)", "an integer 0..100000",
+     [](double v) { return v > 0.0 && v <= 1.0; }, [](Tuning& t, double v) { t.initial_step = v; },
+     [](const Tuning& t) { return t.initial_step; }},
+    {"optimizer.population", "(NLopt's default)", "an integer 0..100000",
      "crs2, isres: the population", [](double v) { return integer_in(v, 0, 100000); },
-     [](Tuning& t, double v) { t.population = static_cast<int>(v); }},
+     [](Tuning& t, double v) { t.population = static_cast<int>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.population); }},
 }};
 
 std::span<const TuningKeyInfo> all_keys() {
@@ -145,8 +156,13 @@ std::string tuning_keys_markdown() {
   std::string s =
       "| key | default | allowed | meaning |\n"
       "|---|---|---|---|\n";
+  const Tuning defaults;
   for (const TuningKeyInfo& k : all_keys()) {
-    s += "| `" + std::string(k.path) + "` | " + cell(k.fallback) + " | " + cell(k.allowed) + " | " +
+    std::string fallback(k.fallback);
+    if (k.get != nullptr) {
+      fallback = format_double(k.get(defaults)) + (fallback.empty() ? "" : " " + fallback);
+    }
+    s += "| `" + std::string(k.path) + "` | " + cell(fallback) + " | " + cell(k.allowed) + " | " +
          cell(k.description) + " |\n";
   }
   return s;

@@ -276,6 +276,18 @@ TEST(TuneFile, KeyTableIsTheDeclaration) {
     EXPECT_NE(table.find("| `" + std::string(k.path) + "` |"), std::string::npos) << k.path;
     // A number key is read by its entry: both its range and where it goes, or neither.
     EXPECT_EQ(k.accepts == nullptr, k.set == nullptr) << k.path;
+    // Its default is a default Tuning's (but samples.count's, which depends on vary), and
+    // `get` reads the member `set` writes.
+    EXPECT_EQ(k.get == nullptr, k.set == nullptr || k.path == "samples.count") << k.path;
+    if (k.get == nullptr) continue;
+    const double fallback = k.get(Tuning{});
+    for (const double v : {2.0, 0.5, 3.0}) {
+      if (!k.accepts(v) || v == fallback) continue;
+      Tuning t;
+      k.set(t, v);
+      EXPECT_EQ(k.get(t), v) << k.path;
+      break;
+    }
   }
   EXPECT_EQ(max_evaluations_key().path, "optimizer.max_evaluations");
 }
