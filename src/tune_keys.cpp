@@ -4,15 +4,29 @@
 #include <nlopt.hpp>
 
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
 
+#include "rovsmc/output_file.hpp"
 #include "tune.hpp"
 
 namespace rovsmc {
 
 namespace {
+
+// Where the number keys go, and the whole numbers' ranges.
+bool integer_in(double v, double lo, double hi) {
+  return v >= lo && v <= hi && v == std::floor(v);
+}
+void set_count(Tuning& t, double v) {
+  t.study.samples = static_cast<std::int64_t>(v);
+}
+void set_max_evaluations(Tuning& t, double v) {
+  t.max_evaluations = static_cast<std::int64_t>(v);
+}
 
 // Every key of a tuning file. The sections' allowed keys are taken from the paths.
 constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
@@ -34,10 +48,17 @@ constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
     {"samples", "one sample, no draws", "a map of the keys below",
      "the vehicles the gains are judged on"},
     {"samples.count", "16 with vary, else 1", "an integer 1..100000",
-     "tuning samples: sample indices 0 .. count-1"},
-    {"samples.held_out", "0", "an integer 0..1000000",
-     "held-out samples: indices count .. count+held_out-1, other draws of the same vary"},
-    {"samples.seed", "1", "an integer 0..2^53", "the draws' seed (as a study's)"},
+     "tuning samples: sample indices 0 .. count-1",
+     [](double v) { return integer_in(v, 1, 100000); }, set_count},
+    {"samples.held_out", "", "an integer 0..1000000",
+     "held-out samples: indices count .. count+held_out-1, other draws of the same vary",
+     [](double v) { return integer_in(v, 0, 1000000); },
+     [](Tuning& t, double v) { t.held_out = static_cast<std::int64_t>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.held_out); }},
+    {"samples.seed", "", "an integer 0..2^53", "the draws' seed (as a study's)",
+     [](double v) { return integer_in(v, 0, 9007199254740992.0); },
+     [](Tuning& t, double v) { t.study.seed = static_cast<std::uint64_t>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.study.seed); }},
     {"samples.vary", "none", "a study file's vary map (docs/studies.md)",
      "the keys drawn per sample and their distributions"},
     {"objective", "required", "a term (map) or a non-empty list of terms",
@@ -53,23 +74,41 @@ constexpr std::array<TuningKeyInfo, 32> kTuningKeys{{
     {"constraints.max", "required", "a finite number", "the bound"},
     {"constraint_handling", "penalty", "penalty or optimizer",
      "penalty: added to the score; optimizer: NLopt's inequality constraints (cobyla, isres)"},
-    {"penalty", "100", "a finite number > 0",
-     "score per unit of normalized violation, (aggregate - max) / |max|"},
-    {"failure_penalty", "1000", "a finite number > 0",
-     "score per failed (diverged) fraction of the samples; twice it when none ran"},
+    {"penalty", "", "a finite number > 0",
+     "score per unit of normalized violation, (aggregate - max) / |max|",
+     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.penalty = v; },
+     [](const Tuning& t) { return t.penalty; }},
+    {"failure_penalty", "", "a finite number > 0",
+     "score per failed (diverged) fraction of the samples; twice it when none ran",
+     [](double v) { return v > 0.0; }, [](Tuning& t, double v) { t.failure_penalty = v; },
+     [](const Tuning& t) { return t.failure_penalty; }},
     {"optimizer.algorithm", "bobyqa", "bobyqa, cobyla, subplex, nelder_mead, direct_l, crs2, isres",
      "the NLopt algorithm (docs/tuning.md, Algorithms)"},
-    {"optimizer.max_evaluations", "100", "an integer 1..1000000 (--max-evaluations)",
-     "budget of evaluations (each runs every tuning sample), the start included"},
-    {"optimizer.max_time", "0 (none)", "a number >= 0 [s]",
-     "budget of wall time; the evaluations done then depend on the machine"},
-    {"optimizer.seed", "1", "an integer 0..2^32-1", "NLopt's random numbers (crs2, isres)"},
-    {"optimizer.x_tolerance", "1e-4", "0 <= x_tolerance < 1",
-     "stop when a step changes every normalized coordinate by less (local algorithms)"},
-    {"optimizer.initial_step", "0.1", "0 < initial_step <= 1",
-     "the local algorithms' first step, in normalized coordinates"},
-    {"optimizer.population", "0 (NLopt's default)", "an integer 0..100000",
-     "crs2, isres: the population"},
+    {"optimizer.max_evaluations", "", "an integer 1..1000000",
+     "budget of evaluations (each runs every tuning sample), the start included; "
+     "--max-evaluations overrides it",
+     [](double v) { return integer_in(v, 1, 1000000); }, set_max_evaluations,
+     [](const Tuning& t) { return static_cast<double>(t.max_evaluations); }},
+    {"optimizer.max_time", "(none)", "a number >= 0 [s]",
+     "budget of wall time; the evaluations done then depend on the machine",
+     [](double v) { return v >= 0.0; }, [](Tuning& t, double v) { t.max_time = v; },
+     [](const Tuning& t) { return t.max_time; }},
+    {"optimizer.seed", "", "an integer 0..2^32-1", "NLopt's random numbers (crs2, isres)",
+     [](double v) { return integer_in(v, 0, 4294967295.0); },
+     [](Tuning& t, double v) { t.optimizer_seed = static_cast<std::uint64_t>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.optimizer_seed); }},
+    {"optimizer.x_tolerance", "", "0 <= x_tolerance < 1",
+     "stop when a step changes every normalized coordinate by less (local algorithms)",
+     [](double v) { return v >= 0.0 && v < 1.0; }, [](Tuning& t, double v) { t.x_tolerance = v; },
+     [](const Tuning& t) { return t.x_tolerance; }},
+    {"optimizer.initial_step", "", "0 < initial_step <= 1",
+     "the local algorithms' first step, in normalized coordinates",
+     [](double v) { return v > 0.0 && v <= 1.0; }, [](Tuning& t, double v) { t.initial_step = v; },
+     [](const Tuning& t) { return t.initial_step; }},
+    {"optimizer.population", "(NLopt's default)", "an integer 0..100000",
+     "crs2, isres: the population", [](double v) { return integer_in(v, 0, 100000); },
+     [](Tuning& t, double v) { t.population = static_cast<int>(v); },
+     [](const Tuning& t) { return static_cast<double>(t.population); }},
 }};
 
 std::span<const TuningKeyInfo> all_keys() {
@@ -104,12 +143,26 @@ std::span<const TuningKeyInfo> tuning_keys() {
   return all_keys();
 }
 
+const TuningKeyInfo& max_evaluations_key() {
+  static constexpr std::size_t kAt = [] {
+    std::size_t i = 0;
+    while (kTuningKeys[i].set != set_max_evaluations) ++i;  // out of the table: not a constant
+    return i;
+  }();
+  return kTuningKeys[kAt];
+}
+
 std::string tuning_keys_markdown() {
   std::string s =
       "| key | default | allowed | meaning |\n"
       "|---|---|---|---|\n";
+  const Tuning defaults;
   for (const TuningKeyInfo& k : all_keys()) {
-    s += "| `" + std::string(k.path) + "` | " + cell(k.fallback) + " | " + cell(k.allowed) + " | " +
+    std::string fallback(k.fallback);
+    if (k.get != nullptr) {
+      fallback = format_double(k.get(defaults)) + (fallback.empty() ? "" : " " + fallback);
+    }
+    s += "| `" + std::string(k.path) + "` | " + cell(fallback) + " | " + cell(k.allowed) + " | " +
          cell(k.description) + " |\n";
   }
   return s;
