@@ -62,7 +62,9 @@ add_library(rovsmc
   src/control_law.cpp
   src/csv_log.cpp
   src/json_text.cpp
+  src/kalman_estimator.cpp
   src/kernel_from_scenario.cpp
+  src/levant_differentiator.cpp
   src/metrics.cpp
   src/metrics_json.cpp
   src/observer.cpp
