@@ -15,6 +15,7 @@ add_executable(rovsmc_unit_tests
   test_rk4.cpp
   test_control_law.cpp
   test_observer.cpp
+  test_estimators.cpp
   test_metrics.cpp
   test_json_text.cpp
   test_output.cpp

@@ -1,7 +1,8 @@
 // The integration loop is real-time safe: no heap allocation in the right-hand side, in an RK4
-// step, in a sensor step, anywhere in a metrics-only simulation, or in a simulation streaming
-// its CSV. Checked with a counting global operator new that counts on the thread that asked for
-// it (CsvLog's writer thread formats and writes beside the loop; it is not the integration loop).
+// step, in a sensor step, in an estimator step (Levant, Kalman), anywhere in a metrics-only
+// simulation, or in a simulation streaming its CSV. Checked with a counting global operator new
+// that counts on the thread that asked for it (CsvLog's writer thread formats and writes beside the
+// loop; it is not the integration loop).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -16,6 +17,8 @@
 #include "layouts.hpp"
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/csv_log.hpp"
+#include "rovsmc/kalman_estimator.hpp"
+#include "rovsmc/levant_differentiator.hpp"
 #include "rovsmc/plant.hpp"
 #include "rovsmc/rk4.hpp"
 #include "rovsmc/rovsmc_c.h"
@@ -100,6 +103,26 @@ TEST(RealTime, SensorStepDoesNotAllocate) {
   }
   sensor.reset();
   sensor.step(0, Vec4::Zero());
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(RealTime, EstimatorStepsDoNotAllocate) {
+  const LevantDifferentiator levant{LevantParameters{}};
+  const KalmanEstimator kalman(VehicleModel(scaled(VehicleParameters{}, 0.8)), KalmanParameters{});
+  LevantState z = LevantDifferentiator::initial_state(Vec4::Zero());
+  KalmanState x = kalman.initial_state(Vec4::Zero());
+  LevantState rate;
+  double sum = 0.0;
+  AllocationCounter counter;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = 1e-3 * k;
+    const Vec4 y = Vec4::Constant(0.1 * std::sin(t));
+    levant.step(z, y, 1e-3);
+    levant.derivative(z, y, rate);
+    kalman.step(x, y, Vec4::Constant(1.0), std::cos(y[3]), std::sin(y[3]));
+    sum += LevantDifferentiator::body_velocity(z, 1.0, 0.0).sum() + x.nu_hat().sum();
+  }
   EXPECT_EQ(counter.count(), 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
