@@ -34,8 +34,9 @@ namespace rovsmc {
 /// Defaults: Levant's (2003) gains for n = 1, lambda1 = 1.5 and lambda0 = 1.1 (his recommended
 /// set lambda0 = 1.1, lambda1 = 1.5, lambda2 = 2, ... scaled by L^(1/(n-i+1))).
 struct LevantParameters {
-  /// L: bound of |y''| per DOF [m/s^2 (x, y, z), rad/s^2 (psi)], > 0. The default 1 is an
-  /// order of magnitude, not a measured bound: set it for the vehicle and the manoeuvre.
+  /// L: bound of |y''| per DOF [m/s^2 (x, y, z), rad/s^2 (psi)], > 0. The default 1 is a margin
+  /// of 5.6 over the paper's ANTSMC run (sup |eta_ddot| 0.18 on x: docs/estimators.md); set it
+  /// for the vehicle and the manoeuvre.
   Vec4 lipschitz = Vec4::Constant(1.0);
   double lambda1 = 1.5;  ///< gain of the |e|^(1/2) term, > 0
   double lambda0 = 1.1;  ///< gain of the sgn(e) term, > 0
