@@ -69,6 +69,14 @@ std::optional<ParameterProblem> kalman_problem(const KalmanParameters& parameter
   return detail::parameter_problem(parameters);
 }
 
+KalmanParameters with_sensor_noise(KalmanParameters parameters, const SensorParameters& sensor) {
+  const Vec4 variance = sensor.noise_std.cwiseAbs2() + sensor.quantization.cwiseAbs2() / 12.0;
+  for (int i = 0; i < kDof; ++i) {
+    if (variance[i] > 0.0) parameters.measurement_std[i] = std::sqrt(variance[i]);
+  }
+  return parameters;
+}
+
 KalmanEstimator::KalmanEstimator(const VehicleModel& nominal_model,
                                  const KalmanParameters& parameters)
     : parameters_(parameters), restoring_(nominal_model.restoring()) {

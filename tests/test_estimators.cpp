@@ -292,6 +292,21 @@ TEST(Kalman, ParametersAreValidated) {
   EXPECT_EQ(kalman_problem(p)->field, "period");
 }
 
+TEST(Kalman, MeasurementNoiseFromTheSensor) {
+  SensorParameters sensor;
+  sensor.noise_std = Vec4(0.03, 0.0, 0.0, 0.004);
+  sensor.quantization = Vec4(0.0, 0.012, 0.0, 0.003);
+  sensor.bias = Vec4::Constant(0.5);  // not noise: no part of R
+  KalmanParameters p;
+  p.measurement_std[2] = 0.07;  // the sensor is exact on z: kept
+  const KalmanParameters q = with_sensor_noise(p, sensor);
+  EXPECT_DOUBLE_EQ(q.measurement_std[0], 0.03);
+  EXPECT_DOUBLE_EQ(q.measurement_std[1], 0.012 / std::sqrt(12.0));
+  EXPECT_EQ(q.measurement_std[2], 0.07);
+  EXPECT_DOUBLE_EQ(q.measurement_std[3], std::sqrt(0.004 * 0.004 + 0.003 * 0.003 / 12.0));
+  EXPECT_FALSE(kalman_problem(q).has_value());
+}
+
 // F, the input response and Q_d against a numerical integration of the continuous model
 // (A = [[0, J], [0, -M^-1 D]], forcing [0; M^-1 u], noise [0; I] w): RK4 at T / 4000 of
 // x_dot = A x + b, and of the Lyapunov equation P_dot = A P + P A^T + G q G^T from 0. Both the

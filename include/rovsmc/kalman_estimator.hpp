@@ -25,6 +25,7 @@
 #include <optional>
 
 #include "rovsmc/parameter_problem.hpp"
+#include "rovsmc/sensor.hpp"
 #include "rovsmc/types.hpp"
 #include "rovsmc/vehicle.hpp"
 
@@ -41,12 +42,18 @@ struct KalmanParameters {
   double period = 0.01;  ///< T, one predict + update per T [s], > 0
   /// q per DOF, body frame [(m/s^2)^2 s, (rad/s^2)^2 s], > 0.
   Vec4 acceleration_psd = Vec4::Constant(0.01);
-  /// std of the position measurement per DOF [m, rad], > 0. The planned composition takes it
-  /// from sensor.noise_std where that is > 0.
+  /// std of the position measurement per DOF [m, rad], > 0; with_sensor_noise() sets it from a
+  /// sensor's noise and quantization.
   Vec4 measurement_std = Vec4::Constant(0.01);
   Vec4 initial_position_std = Vec4::Constant(0.1);  ///< sqrt of P(0)'s eta block [m, rad], > 0
   Vec4 initial_velocity_std = Vec4::Constant(0.1);  ///< of P(0)'s nu block [m/s, rad/s], > 0
 };
+
+/// `parameters` with R taken from the sensor where it says something: per DOF the variance
+/// noise_std^2 + quantization^2 / 12 (white noise and a uniform rounding error) when that is
+/// > 0; parameters.measurement_std where the sensor is exact on that DOF (R must be > 0). The
+/// bias is not noise and is left out (a filter cannot tell it from the position).
+KalmanParameters with_sensor_noise(KalmanParameters parameters, const SensorParameters& sensor);
 
 /// The first invalid field of `parameters` (every value finite, each > 0), or none.
 std::optional<ParameterProblem> kalman_problem(const KalmanParameters& parameters);
