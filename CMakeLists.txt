@@ -57,6 +57,7 @@ find_package(nlohmann_json 3.10 REQUIRED)  # header-only: needed to build, not b
 # Library
 add_library(rovsmc
   src/allocation.cpp
+  src/ardusub_pid.cpp
   src/c_api.cpp
   src/closed_loop.cpp
   src/control_law.cpp
