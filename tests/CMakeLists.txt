@@ -14,6 +14,7 @@ add_executable(rovsmc_unit_tests
   test_signals.cpp
   test_rk4.cpp
   test_control_law.cpp
+  test_ardusub_pid.cpp
   test_observer.cpp
   test_metrics.cpp
   test_json_text.cpp
