@@ -280,6 +280,28 @@ TEST(ArduSubPidSteadyState, EarthFrameDemandIsRotatedIntoTheBody) {
   EXPECT_NEAR(out.tau[0], 40.0 * out.normalized[0], 1e-13);
 }
 
+// A body-frame velocity estimate and its earth-frame rotation J(psi) nu give the same output.
+TEST(ArduSubPidSteadyState, BodyAndEarthFrameVelocityAgree) {
+  const ArduSubPidParameters p = scaled(Vec4::Constant(40.0), Vec4::Constant(30.0));
+  ArduSubPidState body_state = ardusub_pid_reset();
+  ArduSubPidState earth_state = ardusub_pid_reset();
+  for (int k = 0; k < 200; ++k) {
+    const double psi = 0.3 + 0.002 * k;
+    ArduSubPidInputs body = at_rest();
+    body.measured_eta = Vec4(0.1, -0.2, 0.3, psi);
+    body.velocity = Vec4(0.2, -0.1, 0.05, 0.01);
+    body.reference.value = Vec4(0.0, 0.1, 0.2, 0.5);
+    ArduSubPidInputs earth = body;
+    earth.velocity_frame = VelocityFrame::earth;
+    const double c = std::cos(psi);
+    const double sn = std::sin(psi);
+    earth.velocity = Vec4(c * 0.2 + sn * 0.1, sn * 0.2 - c * 0.1, 0.05, 0.01);
+    const ArduSubPidOutput a = ardusub_pid_update(p, body_state, body, p.period);
+    const ArduSubPidOutput b = ardusub_pid_update(p, earth_state, earth, p.period);
+    ASSERT_LT((a.tau - b.tau).cwiseAbs().maxCoeff(), 1e-12) << k;
+  }
+}
+
 // --- anti-windup ------------------------------------------------------------------------------
 
 // The same for heave: the throttle at its limit holds the acceleration integrator.

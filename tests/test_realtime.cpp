@@ -14,6 +14,7 @@
 #include <string>
 
 #include "layouts.hpp"
+#include "rovsmc/ardusub_pid.hpp"
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/plant.hpp"
@@ -118,6 +119,31 @@ TEST(RealTime, PlantStepDoesNotAllocate) {
     EXPECT_EQ(counter.count(), 0);
     EXPECT_TRUE(std::isfinite(plant.state().nu().sum()));
   }
+}
+
+TEST(RealTime, ArduSubPidUpdateDoesNotAllocate) {
+  // Sane steps, every input bad (the fail-safe's replacements) and a corrupt state (its reset).
+  ArduSubPidParameters p;
+  p.full_scale_positive = Vec4(40.0, 40.0, 30.0, 5.0);
+  p.full_scale_negative = Vec4(30.0, 40.0, 30.0, 5.0);
+  ArduSubPidState state = ardusub_pid_reset();
+  ArduSubPidInputs in;
+  in.reference.value = Vec4(0.3, -0.2, 0.5, 0.4);
+  double sum = 0.0;
+  AllocationCounter counter;
+  for (int k = 0; k < 1000; ++k) {
+    in.measured_eta = Vec4::Constant(1e-4 * k);
+    sum += ardusub_pid_update(p, state, in, p.period).tau.sum();
+  }
+  ArduSubPidInputs bad;
+  bad.measured_eta.setConstant(std::numeric_limits<double>::quiet_NaN());
+  bad.velocity.setConstant(std::numeric_limits<double>::infinity());
+  bad.reference.value.setConstant(1e300);
+  sum += ardusub_pid_update(p, state, bad, std::numeric_limits<double>::quiet_NaN()).tau.sum();
+  state.yaw_rate_integrator = std::numeric_limits<double>::quiet_NaN();
+  sum += ardusub_pid_update(p, state, in, p.period).tau.sum();
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 TEST(RealTime, RightHandSideAndRk4StepDoNotAllocate) {
