@@ -71,9 +71,10 @@ bool finite(const ArduSubPidState& s) {
          s.velocity_xy_integrator.allFinite() && s.limit_xy.allFinite() &&
          std::isfinite(s.velocity_z_error) && std::isfinite(s.velocity_z_integrator) &&
          std::isfinite(s.acceleration_z_error) && std::isfinite(s.acceleration_z_derivative) &&
-         std::isfinite(s.acceleration_z_integrator) && std::isfinite(s.yaw_rate_target) &&
-         std::isfinite(s.yaw_rate_error) && std::isfinite(s.yaw_rate_derivative) &&
-         std::isfinite(s.yaw_rate_integrator) && s.output_limit.allFinite();
+         std::isfinite(s.acceleration_z_integrator) && std::isfinite(s.throttle) &&
+         std::isfinite(s.yaw_rate_target) && std::isfinite(s.yaw_rate_error) &&
+         std::isfinite(s.yaw_rate_derivative) && std::isfinite(s.yaw_rate_integrator) &&
+         s.output_limit.allFinite();
 }
 
 // The controller part of the state back to ardusub_pid_reset(), the fail-safe's memory kept.
@@ -214,6 +215,7 @@ std::optional<ArduSubPidProblem> ardusub_pid_problem(const ArduSubPidParameters&
       {"acceleration_z_d", p.acceleration_z_d, Field::non_negative},
       {"acceleration_z_imax", p.acceleration_z_imax, Field::positive},
       {"acceleration_z_error_filter_hz", p.acceleration_z_error_filter_hz, Field::cutoff},
+      {"throttle_filter_hz", p.throttle_filter_hz, Field::cutoff},
       {"acceleration_z_max", p.acceleration_z_max, Field::positive},
       {"speed_z_max", p.speed_z_max, Field::positive},
       {"angle_yaw_p", p.angle_yaw_p, Field::positive},
@@ -425,9 +427,12 @@ ArduSubPidOutput ardusub_pid_update(const ArduSubPidParameters& p, ArduSubPidSta
     throttle_pid = p.acceleration_z_p * s.acceleration_z_error + s.acceleration_z_integrator +
                    p.acceleration_z_d * s.acceleration_z_derivative;
   }
-  // throttle = 0.001 PID + 0.5 (hover); AP_Motors6DOF mixes the bidirectional throttle
-  // 2 (throttle - 0.5), constrained to +/-1 (throttle_thrust_max).
-  const double heave = std::clamp(2.0 * kThrottlePerPidUnit * throttle_pid, -1.0, 1.0);
+  // throttle = 0.001 PID + 0.5 (hover), low-passed by the motors (_throttle_filter, its output
+  // kept within [0, 1]); AP_Motors6DOF mixes the bidirectional 2 (throttle - 0.5).
+  s.throttle += low_pass_alpha(dt, p.throttle_filter_hz) *
+                (2.0 * kThrottlePerPidUnit * throttle_pid - s.throttle);
+  s.throttle = std::clamp(s.throttle, -1.0, 1.0);
+  const double heave = s.throttle;
 
   // --- yaw: AC_AttitudeControl + AC_AttitudeControl_Sub::rate_controller_run ---------------
   const double yaw_rate_target =

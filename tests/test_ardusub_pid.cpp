@@ -142,6 +142,22 @@ TEST(ArduSubPidFilters, YawRateFilterStepAndMinusThreeDecibelPoint) {
   }
 }
 
+// The motors' 2-Hz throttle filter (POSCONTROL_THROTTLE_CUTOFF_FREQ_HZ): with the acceleration
+// feed-forward alone (P only, no error elsewhere), the throttle's PID input is constant, 0.002
+// ACCZ_P 100 a = 0.1 a, and the bidirectional throttle follows the discrete first order from 0.
+TEST(ArduSubPidFilters, ThrottleFollowsTheTwoHertzFirstOrder) {
+  ArduSubPidParameters p = scaled(Vec4::Ones(), Vec4::Ones());
+  p.acceleration_z_i = 0.0;
+  const double alpha = low_pass_alpha(p.period, 2.0);
+  ArduSubPidState s = ardusub_pid_reset();
+  ArduSubPidInputs in = at_rest();
+  in.reference.acceleration[2] = 2.0;
+  for (int n = 1; n <= 800; ++n) {
+    const ArduSubPidOutput out = ardusub_pid_update(p, s, in, p.period);
+    ASSERT_NEAR(out.normalized[2], 0.2 * (1.0 - std::pow(1.0 - alpha, n)), 1e-13) << n;
+  }
+}
+
 // --- steady states on a 1-DOF mass with linear damping ----------------------------------------
 
 // m a = F - c v + d, integrated with RK4 over 10 sub-steps per control period, F held.
@@ -466,8 +482,8 @@ TEST(ArduSubPidScaling, FullScaleIsTheLayoutsLargestForcePerDof) {
     in.reference.value = Vec4(0.0, 0.0, 100.0, 0.0);
     in.reference.rate[3] = 100.0;
     in.reference.acceleration[0] = 100.0;
-    ardusub_pid_update(p, s, in, p.period);
-    const ArduSubPidOutput out = ardusub_pid_update(p, s, in, p.period);
+    ArduSubPidOutput out;
+    for (int k = 0; k < 800; ++k) out = ardusub_pid_update(p, s, in, p.period);  // 2-Hz throttle
     EXPECT_DOUBLE_EQ(out.tau[2], p.full_scale_positive[2]);
     EXPECT_DOUBLE_EQ(out.tau[3], p.full_scale_positive[3]);
     EXPECT_NEAR(out.tau[0], p.full_scale_positive[0], 1e-12 * p.full_scale_positive[0]);

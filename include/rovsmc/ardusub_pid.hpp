@@ -15,7 +15,8 @@
 //     v_t = sqrt_controller(z_d - z, POSZ_P, accel_z_max, dt) + z_d_dot   (error limited)
 //     a_t = P(v_t - w, VELZ_P) + z_d_ddot                       (AC_PID_Basic, Sub: no I)
 //     throttle - 0.5 = 0.001 PID(a_t - a_meas in cm/s^2; ACCZ_P 0.5, I 0.1, IMAX, 20-Hz error)
-//     heave = 2 (throttle - 0.5), in [-1, 1]        (the bidirectional throttle of AP_Motors6DOF)
+//     heave = 2 (throttle - 0.5) after the motors' 2-Hz throttle filter, in [-1, 1]
+//                         (AP_Motors_Class::get_throttle_bidirectional, read by AP_Motors6DOF)
 //   yaw (AC_AttitudeControl::update_ang_vel_target_from_att_error, ..._Sub::rate_controller_run):
 //     r_t = sqrt_controller(wrap(psi_d - psi), ANGLE_P 6, clamp(ACCEL_Y_MAX / 2, 10, 120 deg/s^2),
 //                           dt) + psi_d_dot
@@ -102,6 +103,10 @@ struct ArduSubPidParameters {
   /// hover throttle of a neutrally buoyant sub is 0.5) [thousandths of throttle]
   double acceleration_z_imax = 500.0;
   double acceleration_z_error_filter_hz = 20.0;  ///< POSCONTROL_ACC_Z_FILT_HZ [Hz], 0: off
+  /// The motors' throttle filter: AC_PosControl::update_z_controller passes
+  /// POSCONTROL_THROTTLE_CUTOFF_FREQ_HZ 2 to set_throttle_out, and AP_Motors low-passes the
+  /// throttle with it (_throttle_filter) before the mixer reads it [Hz], 0: off
+  double throttle_filter_hz = 2.0;
   /// The sqrt controller's acceleration: PILOT_ACCEL_Z 100 cm/s^2 (set_max_speed_accel_U_cm)
   double acceleration_z_max = 1.0;
   double speed_z_max = 5.0;  ///< PILOT_VELZ_MAX 500 cm/s (ArduSub/config.h) [m/s]
@@ -194,6 +199,9 @@ struct ArduSubPidState {
   double acceleration_z_error = 0.0;
   double acceleration_z_derivative = 0.0;
   double acceleration_z_integrator = 0.0;
+  /// The filtered throttle as the mixer reads it, bidirectional and down positive, in [-1, 1]:
+  /// 2 (0.5 - throttle); 0 (ArduSub's relax_U_controller(0.5)) after a reset.
+  double throttle = 0.0;
   // yaw rate PID (AC_PID): filtered target [rad/s], error [rad/s], derivative [rad/s^2],
   // integrator [normalized yaw].
   double yaw_rate_target = 0.0;
