@@ -326,8 +326,7 @@ ArduSubPidOutput ardusub_pid_update(const ArduSubPidParameters& p, ArduSubPidSta
   const Eigen::Vector2d velocity_target =
       position_xy_to_velocity(p, position_error, dt) +
       Eigen::Vector2d(ref.rate[0], ref.rate[1]);  // + _vel_desired
-  // AC_PID_2D::update_all: error and derivative filtered; the integrator (update_i) does not
-  // grow along the direction the last output was limited in.
+  // AC_PID_2D::update_all: error and derivative filtered, then the integrator.
   {
     const Eigen::Vector2d raw = velocity_target - Eigen::Vector2d(v[0], v[1]);
     if (first) {
@@ -339,17 +338,17 @@ ArduSubPidOutput ardusub_pid_update(const ArduSubPidParameters& p, ArduSubPidSta
       s.velocity_xy_derivative += low_pass_alpha(dt, p.velocity_xy_d_filter_hz) *
                                   ((s.velocity_xy_error - last) / dt - s.velocity_xy_derivative);
     }
-    Eigen::Vector2d growth = s.velocity_xy_error * (p.velocity_xy_i * dt);
-    const double limit_length = s.limit_xy.norm();
-    if (limit_length > 0.0) {
-      const Eigen::Vector2d direction = s.limit_xy / limit_length;
-      const double along = growth.dot(direction);
-      if (along > 0.0) growth -= along * direction;
-    }
+    // AC_PID_2D::update_i (ArduPilot 4.6): when the growth points along the limited demand,
+    // the integrator may turn but not lengthen; then its length is limited to IMAX.
+    const Eigen::Vector2d growth = s.velocity_xy_error * (p.velocity_xy_i * dt);
+    const double length_before = s.velocity_xy_integrator.norm();
     s.velocity_xy_integrator += growth;
-    const double integrator_length = s.velocity_xy_integrator.norm();
-    if (integrator_length > p.velocity_xy_imax) {
-      s.velocity_xy_integrator *= p.velocity_xy_imax / integrator_length;
+    const double length_after = s.velocity_xy_integrator.norm();
+    const double length_allowed = growth.dot(s.limit_xy) > 0.0
+                                      ? std::min(length_before, p.velocity_xy_imax)
+                                      : p.velocity_xy_imax;
+    if (length_after > length_allowed) {
+      s.velocity_xy_integrator *= length_allowed / length_after;
     }
     if (p.velocity_xy_i <= 0.0) s.velocity_xy_integrator.setZero();
   }

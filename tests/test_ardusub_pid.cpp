@@ -375,6 +375,33 @@ TEST(ArduSubPidAntiWindup, SaturatedHeaveIntegratorDoesNotGrow) {
   EXPECT_GT(windup, bound);
 }
 
+// Surge pushed by more than the thrusters give (60 N > 40 N): the acceleration demand reaches
+// the lean-angle limit g tan(45 deg), forward sits at -1, and while it does the velocity
+// integrator does not lengthen (AC_PID_2D::update_i with the limit vector).
+TEST(ArduSubPidAntiWindup, SaturatedSurgeIntegratorDoesNotLengthen) {
+  const ArduSubPidParameters p = scaled(Vec4::Constant(40.0), Vec4::Constant(40.0));
+  ArduSubPidState s = ardusub_pid_reset();
+  Axis surge{10.0, 5.0, 60.0};
+  ArduSubPidOutput out;
+  int limited_steps = 0;
+  for (int k = 0; k < 20 * 400; ++k) {
+    ArduSubPidInputs in = at_rest();
+    in.measured_eta[0] = surge.position;
+    in.velocity[0] = surge.velocity;
+    const bool was_limited = s.limit_xy.norm() > 0.0;
+    const double before = s.velocity_xy_integrator.norm();
+    out = ardusub_pid_update(p, s, in, p.period);
+    if (was_limited) {
+      ++limited_steps;
+      ASSERT_LE(s.velocity_xy_integrator.norm(), before + 1e-12) << k;
+    }
+    surge.advance(out.tau[0], p.period);
+  }
+  EXPECT_GT(limited_steps, 15 * 400);
+  EXPECT_NEAR(out.normalized[0], -1.0, 1e-12);
+  EXPECT_LT(s.velocity_xy_integrator.norm(), p.velocity_xy_imax);
+}
+
 // --- bad inputs -------------------------------------------------------------------------------
 
 TEST(ArduSubPidFailSafe, EveryBadValueGivesAFiniteBoundedOutputAndRecovers) {

@@ -28,9 +28,9 @@
 //
 // Anti-windup as ArduPilot does it: an integrator grows only while its loop's output was not
 // at a limit in the previous step, or when the growth takes it away from the limit (AC_PID's
-// update_i; AC_PID_2D's removes the growth along the limited direction). The limits are each
-// DOF's normalized output at +/-1, i.e. the thrusters' (ArduSub sets the throttle limit; for
-// forward/lateral the lean-angle limit; for yaw the multicopter mixers' limit.yaw, which
+// update_i; AC_PID_2D's may turn but not lengthen when it grows along the limited demand). The
+// limits are each DOF's normalized output at +/-1, i.e. the thrusters' (ArduSub sets the throttle
+// limit; for forward/lateral the lean-angle limit; for yaw the multicopter mixers' limit.yaw, which
 // AP_Motors6DOF leaves false: our deviation, so that no integrator winds up at a thrust limit).
 //
 // The step allocates nothing, throws nothing and fails safe (docs/kernel.md, "Bad inputs"):
