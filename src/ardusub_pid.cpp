@@ -220,6 +220,7 @@ std::optional<ArduSubPidProblem> ardusub_pid_problem(const ArduSubPidParameters&
       {"speed_z_max", p.speed_z_max, Field::positive},
       {"angle_yaw_p", p.angle_yaw_p, Field::positive},
       {"yaw_acceleration_max", p.yaw_acceleration_max, Field::positive},
+      {"yaw_error_max", p.yaw_error_max, Field::positive},
       {"rate_yaw_p", p.rate_yaw_p, Field::positive},
       {"rate_yaw_i", p.rate_yaw_i, Field::non_negative},
       {"rate_yaw_d", p.rate_yaw_d, Field::non_negative},
@@ -434,9 +435,15 @@ ArduSubPidOutput ardusub_pid_update(const ArduSubPidParameters& p, ArduSubPidSta
   const double heave = s.throttle;
 
   // --- yaw: AC_AttitudeControl + AC_AttitudeControl_Sub::rate_controller_run ---------------
+  // thrust_heading_rotation_angles: the heading error limited to the one whose rate demand
+  // alone saturates the rate loop (1 / RAT_YAW_P), at most AC_ATTITUDE_YAW_MAX_ERROR_ANGLE.
+  const double heading_error_max =
+      std::min(inverse_sqrt_controller(1.0 / p.rate_yaw_p, p.angle_yaw_p, p.yaw_acceleration_max),
+               p.yaw_error_max);
+  const double heading_error =
+      std::clamp(wrap_pi(ref.value[3] - in.eta[3]), -heading_error_max, heading_error_max);
   const double yaw_rate_target =
-      sqrt_controller(wrap_pi(ref.value[3] - in.eta[3]), p.angle_yaw_p, p.yaw_acceleration_max,
-                      dt) +
+      sqrt_controller(heading_error, p.angle_yaw_p, p.yaw_acceleration_max, dt) +
       ref.rate[3];  // the rate feed-forward
   double yaw;
   {

@@ -296,6 +296,28 @@ TEST(ArduSubPidSteadyState, EarthFrameDemandIsRotatedIntoTheBody) {
   EXPECT_NEAR(out.tau[0], 40.0 * out.normalized[0], 1e-13);
 }
 
+// A heading error beyond 45 deg asks for the rate of 45 deg (thrust_heading_rotation_angles):
+// min(inverse_sqrt_controller(1 / 0.18, 6, 2.09), 45 deg) = 45 deg with the Sub defaults.
+TEST(ArduSubPidSteadyState, HeadingErrorIsLimitedToFortyFiveDegrees) {
+  const ArduSubPidParameters p = scaled(Vec4::Ones(), Vec4::Ones());
+  EXPECT_GT(inverse_sqrt_controller(1.0 / p.rate_yaw_p, p.angle_yaw_p, p.yaw_acceleration_max),
+            std::numbers::pi / 4.0);
+  const double limited =
+      sqrt_controller(std::numbers::pi / 4.0, p.angle_yaw_p, p.yaw_acceleration_max, p.period);
+  for (const double error : {std::numbers::pi / 2.0, 3.0, -2.0}) {
+    ArduSubPidState s = ardusub_pid_reset();
+    ArduSubPidInputs in = at_rest();
+    in.reference.value[3] = error;
+    const ArduSubPidOutput out = ardusub_pid_update(p, s, in, p.period);
+    EXPECT_DOUBLE_EQ(out.velocity_target[3], std::copysign(limited, error)) << error;
+  }
+  ArduSubPidState s = ardusub_pid_reset();
+  ArduSubPidInputs in = at_rest();
+  in.reference.value[3] = 0.5;
+  EXPECT_DOUBLE_EQ(ardusub_pid_update(p, s, in, p.period).velocity_target[3],
+                   sqrt_controller(0.5, p.angle_yaw_p, p.yaw_acceleration_max, p.period));
+}
+
 // A body-frame velocity estimate and its earth-frame rotation J(psi) nu give the same output.
 TEST(ArduSubPidSteadyState, BodyAndEarthFrameVelocityAgree) {
   const ArduSubPidParameters p = scaled(Vec4::Constant(40.0), Vec4::Constant(30.0));

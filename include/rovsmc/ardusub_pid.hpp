@@ -18,8 +18,8 @@
 //     heave = 2 (throttle - 0.5) after the motors' 2-Hz throttle filter, in [-1, 1]
 //                         (AP_Motors_Class::get_throttle_bidirectional, read by AP_Motors6DOF)
 //   yaw (AC_AttitudeControl::update_ang_vel_target_from_att_error, ..._Sub::rate_controller_run):
-//     r_t = sqrt_controller(wrap(psi_d - psi), ANGLE_P 6, clamp(ACCEL_Y_MAX / 2, 10, 120 deg/s^2),
-//                           dt) + psi_d_dot
+//     e = wrap(psi_d - psi) limited to the error that saturates the rate loop, at most 45 deg
+//     r_t = sqrt_controller(e, ANGLE_P 6, clamp(ACCEL_Y_MAX / 2, 10, 120 deg/s^2), dt) + psi_d_dot
 //     yaw = PID(r_t - r; RAT_YAW_P 0.18, I 0.018, IMAX 0.222, 5-Hz target and D filters)
 //   tau_j = u_j F_j+ (u_j >= 0) or u_j F_j- (u_j < 0): ArduSub's output 1.0 of a DOF drives
 //   every thruster of that DOF at full output (AP_Motors6DOF::output_armed_stabilizing*: motor
@@ -116,6 +116,10 @@ struct ArduSubPidParameters {
   /// The sqrt controller's angular acceleration: AC_ATC_SUB_ACCEL_Y_MAX 110000 cd/s^2, halved
   /// and clamped to [AC_ATTITUDE_ACCEL_Y_CONTROLLER_MIN, _MAX] = [10, 120] deg/s^2 [rad/s^2]
   double yaw_acceleration_max = 2.0943951023931954923;
+  /// The heading error is limited to min(inverse_sqrt_controller(1 / rate_yaw_p, angle_yaw_p,
+  /// yaw_acceleration_max), this): AC_AttitudeControl::thrust_heading_rotation_angles with
+  /// AC_ATTITUDE_YAW_MAX_ERROR_ANGLE 45 deg [rad]
+  double yaw_error_max = 0.78539816339744830962;
   double rate_yaw_p = 0.18;                ///< AC_ATC_SUB_RATE_YAW_P [1 / (rad/s)]
   double rate_yaw_i = 0.018;               ///< AC_ATC_SUB_RATE_YAW_I [1 / rad]
   double rate_yaw_d = 0.0;                 ///< AC_ATC_SUB_RATE_YAW_D [s / (rad/s)]
