@@ -357,14 +357,32 @@ ArduSubPidOutput ardusub_pid_update(const ArduSubPidParameters& p, ArduSubPidSta
       p.velocity_xy_p * s.velocity_xy_error + s.velocity_xy_integrator +
       p.velocity_xy_d * s.velocity_xy_derivative +
       Eigen::Vector2d(ref.acceleration[0], ref.acceleration[1]);  // + _accel_desired
-  // The lean-angle limit: |a| <= g tan(ANGLE_MAX) (angle_to_accel); _limit_vector is the
-  // demand where it was cut, else zero.
+  // The lean-angle limit |a| <= g tan(ANGLE_MAX) (angle_rad_to_accel_mss), applied by
+  // limit_accel_xy (AP_Math/control.cpp) with the feed-forward velocity: the part across it
+  // first, then what is left along it. _limit_vector is the demand where it was cut, else zero.
   {
     const double accel_max = kGravity * std::tan(p.lean_angle_max);
-    const double length = acceleration_xy.norm();
-    if (length > accel_max) {
+    if (acceleration_xy.squaredNorm() > accel_max * accel_max) {
       s.limit_xy = acceleration_xy;
-      acceleration_xy *= accel_max / length;
+      const Eigen::Vector2d velocity_feed_forward(ref.rate[0], ref.rate[1]);
+      const double speed = velocity_feed_forward.norm();
+      if (!(speed > 0.0)) {
+        acceleration_xy *= accel_max / acceleration_xy.norm();
+      } else {
+        const Eigen::Vector2d along_unit = velocity_feed_forward / speed;
+        double along = along_unit.dot(acceleration_xy);
+        Eigen::Vector2d across = acceleration_xy - along * along_unit;
+        const double across_length = across.norm();
+        if (across_length > accel_max) {
+          across *= accel_max / across_length;
+          along = 0.0;
+        } else {
+          const double along_max =
+              std::sqrt(std::max(accel_max * accel_max - across.squaredNorm(), 0.0));
+          along = std::clamp(along, -along_max, along_max);
+        }
+        acceleration_xy = across + along * along_unit;
+      }
     } else {
       s.limit_xy.setZero();
     }

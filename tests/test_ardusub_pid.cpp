@@ -318,6 +318,33 @@ TEST(ArduSubPidSteadyState, HeadingErrorIsLimitedToFortyFiveDegrees) {
                    sqrt_controller(0.5, p.angle_yaw_p, p.yaw_acceleration_max, p.period));
 }
 
+// The lean-angle limit g tan(45 deg) = g on the acceleration demand keeps the part across the
+// feed-forward velocity first (limit_accel_xy): moving along +x, a demand (2g, 0.6g) becomes
+// (0.8g, 0.6g); without a feed-forward velocity it is scaled along its own direction.
+TEST(ArduSubPidSteadyState, LeanLimitKeepsTheAcrossTrackDemandFirst) {
+  const ArduSubPidParameters p = scaled(Vec4::Constant(40.0), Vec4::Constant(40.0));
+  for (const double speed : {0.0, 0.5}) {
+    ArduSubPidState s = ardusub_pid_reset();
+    ArduSubPidInputs in = at_rest();
+    // The acceleration feed-forward is the demand (zero errors: the velocity feed-forward
+    // is also the measured velocity).
+    in.reference.rate[0] = speed;
+    in.velocity[0] = speed;
+    in.reference.acceleration[0] = 2.0 * kGravity;
+    in.reference.acceleration[1] = 0.6 * kGravity;
+    const ArduSubPidOutput out = ardusub_pid_update(p, s, in, p.period);
+    const Eigen::Vector2d a(out.acceleration_target[0], out.acceleration_target[1]);
+    EXPECT_NEAR(a.norm(), kGravity, 1e-12) << speed;
+    if (speed > 0.0) {
+      EXPECT_NEAR(a[0], 0.8 * kGravity, 1e-12);
+      EXPECT_NEAR(a[1], 0.6 * kGravity, 1e-12);
+    } else {
+      EXPECT_NEAR(a[1] / a[0], 0.3, 1e-12);
+    }
+    EXPECT_GT(s.limit_xy.norm(), 0.0);
+  }
+}
+
 // A body-frame velocity estimate and its earth-frame rotation J(psi) nu give the same output.
 TEST(ArduSubPidSteadyState, BodyAndEarthFrameVelocityAgree) {
   const ArduSubPidParameters p = scaled(Vec4::Constant(40.0), Vec4::Constant(30.0));

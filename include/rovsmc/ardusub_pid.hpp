@@ -6,7 +6,7 @@
 //     e_p = (x_d, y_d) - (x, y), length limited to the error that gives speed_xy_max
 //     v_t = sqrt_controller(e_p, POSXY_P, accel_xy_max, dt) + (x_d_dot, y_d_dot)
 //     a_t = PID_2D(v_t - v, VELXY_P/I/D, IMAX, 5-Hz error and D filters) + (x_d_ddot, y_d_ddot)
-//     a_t limited to g tan(ANGLE_MAX) (the lean-angle limit)
+//     a_t limited to g tan(ANGLE_MAX), across the feed-forward velocity first (limit_accel_xy)
 //     body: a_f = c a_x + s a_y, a_r = -s a_x + c a_y   (accel_to_lean_angles)
 //     pitch = atan(-a_f / g), roll = atan(a_r cos(pitch) / g)
 //     forward = -pitch / ANGLE_MAX, lateral = roll / ANGLE_MAX, each in [-1, 1]
