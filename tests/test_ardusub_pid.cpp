@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -15,6 +16,9 @@
 
 #include "layouts.hpp"
 #include "rovsmc/ardusub_pid.hpp"
+#include "rovsmc/plant.hpp"
+#include "rovsmc/scenario.hpp"
+#include "rovsmc/signals.hpp"
 #include "rovsmc/thrusters.hpp"
 
 namespace rovsmc {
@@ -449,6 +453,52 @@ TEST(ArduSubPidAntiWindup, SaturatedSurgeIntegratorDoesNotLengthen) {
   EXPECT_GT(limited_steps, 15 * 400);
   EXPECT_NEAR(out.normalized[0], -1.0, 1e-12);
   EXPECT_LT(s.velocity_xy_integrator.norm(), p.velocity_xy_imax);
+}
+
+// --- on a vehicle ------------------------------------------------------------------------------
+
+// The Section IV experiment on the BlueROV2 Heavy (scenarios/bluerov2_heavy.yaml: eta_d = 0.1
+// sin(0.1 pi t), d = 0.1 sin(0.2 pi t), from eta = -0.2) with the PID at 400 Hz on the true
+// position and velocity (the `ideal` estimator), its tau allocated by the scenario's
+// allocation and held over the period, the plant integrated at 0.25 ms (10 RK4 steps per
+// period). Returns the RMS tracking error per DOF over [t_settle, t_end].
+Vec4 heavy_tracking_rms(double t_end, double t_settle) {
+  const Scenario heavy = load_scenario(ROVSMC_SOURCE_DIR "/scenarios/bluerov2_heavy.yaml");
+  ClosedLoopParameters loop = heavy.loop;
+  const Thrusters thrusters(loop.thrusters);
+  ArduSubPidParameters p;
+  set_ardusub_output_scale(thrusters, p);
+  validate(p);
+  const int substeps = 10;
+  Plant plant(loop, heavy.initial, p.period / substeps);
+  const SineSignal reference(loop.reference);
+  ArduSubPidState s = ardusub_pid_reset();
+  Vec4 sum = Vec4::Zero();
+  long count = 0;
+  const long periods = std::lround(t_end / p.period);
+  for (long k = 0; k < periods; ++k) {
+    const double t = plant.time();
+    ArduSubPidInputs in;
+    in.measured_eta = plant.state().eta();
+    in.velocity = plant.state().nu();
+    in.reference = reference.sample(t);
+    const ArduSubPidOutput out = ardusub_pid_update(p, s, in, p.period);
+    EXPECT_EQ(out.flags, 0u);
+    plant.steps(thrusters.allocate(out.tau), substeps);
+    if (plant.time() > t_settle) {
+      const Vec4 error = plant.state().eta() - reference.value(plant.time());
+      sum += error.cwiseProduct(error);
+      ++count;
+    }
+  }
+  return (sum / static_cast<double>(count)).cwiseSqrt();
+}
+
+// ArduSub's defaults hold it: after 10 s, the RMS error of each DOF is below a fifth of the
+// reference's 0.1 amplitude (measured: 14.5, 5.9, 1.7 mm, 1.9 mrad; docs/baselines.md).
+TEST(ArduSubPidOnAVehicle, HoldsTheHeavyOnThePaperReference) {
+  const Vec4 rms = heavy_tracking_rms(50.0, 10.0);
+  for (int i = 0; i < kDof; ++i) EXPECT_LT(rms[i], 0.02) << i;
 }
 
 // --- bad inputs -------------------------------------------------------------------------------
