@@ -457,20 +457,20 @@ TEST(ArduSubPidAntiWindup, SaturatedSurgeIntegratorDoesNotLengthen) {
 
 // --- on a vehicle ------------------------------------------------------------------------------
 
-// The Section IV experiment on the BlueROV2 Heavy (scenarios/bluerov2_heavy.yaml: eta_d = 0.1
+// The Section IV experiment of `scenario` (e.g. scenarios/bluerov2_heavy.yaml: eta_d = 0.1
 // sin(0.1 pi t), d = 0.1 sin(0.2 pi t), from eta = -0.2) with the PID at 400 Hz on the true
 // position and velocity (the `ideal` estimator), its tau allocated by the scenario's
 // allocation and held over the period, the plant integrated at 0.25 ms (10 RK4 steps per
 // period). Returns the RMS tracking error per DOF over [t_settle, t_end].
-Vec4 heavy_tracking_rms(double t_end, double t_settle) {
-  const Scenario heavy = load_scenario(ROVSMC_SOURCE_DIR "/scenarios/bluerov2_heavy.yaml");
-  ClosedLoopParameters loop = heavy.loop;
+Vec4 tracking_rms(const std::string& scenario, double t_end, double t_settle) {
+  const Scenario loaded = load_scenario(std::string(ROVSMC_SOURCE_DIR) + "/" + scenario);
+  const ClosedLoopParameters& loop = loaded.loop;
   const Thrusters thrusters(loop.thrusters);
   ArduSubPidParameters p;
   set_ardusub_output_scale(thrusters, p);
   validate(p);
   const int substeps = 10;
-  Plant plant(loop, heavy.initial, p.period / substeps);
+  Plant plant(loop, loaded.initial, p.period / substeps);
   const SineSignal reference(loop.reference);
   ArduSubPidState s = ardusub_pid_reset();
   Vec4 sum = Vec4::Zero();
@@ -497,8 +497,19 @@ Vec4 heavy_tracking_rms(double t_end, double t_settle) {
 // ArduSub's defaults hold it: after 10 s, the RMS error of each DOF is below a fifth of the
 // reference's 0.1 amplitude (measured: 14.5, 5.9, 1.7 mm, 1.9 mrad; docs/baselines.md).
 TEST(ArduSubPidOnAVehicle, HoldsTheHeavyOnThePaperReference) {
-  const Vec4 rms = heavy_tracking_rms(50.0, 10.0);
+  const Vec4 rms = tracking_rms("scenarios/bluerov2_heavy.yaml", 50.0, 10.0);
   for (int i = 0; i < kDof; ++i) EXPECT_LT(rms[i], 0.02) << i;
+}
+
+// ArduSub's output does not know the mass: a demand of 1 g is full thrust. POLARIS (5.1 kg,
+// thrusters of 1.6 N forward) then gets a small fraction of the loop gain the Sub defaults
+// assume, and with them does not hold the reference (measured: RMS 136, 121, 94 mm, 83 mrad,
+// errors of the order of the 0.1 amplitude): the reason issue 25 asks for gains tuned for it.
+// Asserted so that the fact is re-measured when the scaling or the defaults change.
+TEST(ArduSubPidOnAVehicle, SubDefaultsDoNotHoldPolaris) {
+  const Vec4 rms = tracking_rms("scenarios/paper.yaml", 50.0, 10.0);
+  for (int i = 0; i < 3; ++i) EXPECT_GT(rms[i], 0.05) << i;
+  EXPECT_TRUE(rms.allFinite());
 }
 
 // --- bad inputs -------------------------------------------------------------------------------
