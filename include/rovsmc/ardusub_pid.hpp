@@ -26,13 +26,13 @@
 //   = factor x input, clamped to [-1, 1]), which on a layout is the largest force or moment the
 //   DOF can reach alone, dof_range() (thrusters.hpp). docs/baselines.md has the sources.
 //
-// Anti-windup as ArduPilot does it: while its loop's output was at a limit in the previous
-// step, an integrator may only shrink (AC_PID::update_i; AC_PID_Basic's z velocity one only
-// move away from the limit it is at; AC_PID_2D's may turn but not lengthen when it grows along
-// the limited demand). The
-// limits are each DOF's normalized output at +/-1, i.e. the thrusters' (ArduSub sets the throttle
-// limit; for forward/lateral the lean-angle limit; for yaw the multicopter mixers' limit.yaw, which
-// AP_Motors6DOF leaves false: our deviation, so that no integrator winds up at a thrust limit).
+// Anti-windup as ArduPilot does it: while its loop's output was at a limit in the previous step,
+// an integrator may only shrink (AC_PID::update_i; AC_PID_Basic's z velocity one only move away
+// from the limit it is at; AC_PID_2D's may turn but not lengthen when it grows along the limited
+// demand). The limits are each DOF's normalized output at +/-1, i.e. the thrusters' (ArduSub sets
+// the throttle limit; for forward/lateral the lean-angle limit; for yaw the multicopter mixers'
+// limit.yaw, which AP_Motors6DOF leaves false: our deviation, so that no integrator winds up at a
+// thrust limit).
 //
 // The step allocates nothing, throws nothing and fails safe (docs/kernel.md, "Bad inputs"):
 // unusable inputs are replaced for that step and flagged, a non-finite state is reset, and tau
