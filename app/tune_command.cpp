@@ -34,16 +34,22 @@ std::string rate_text(const std::optional<Evaluation>& e) {
   return text;
 }
 
-// Draws DIR/figures/*.png. Not fatal: the tuning's numbers stand without its figures.
+// Draws DIR/figures/*.png. Not fatal: the tuning's numbers stand without its figures. A failure
+// is reported with the script's own message (python/rovsmc_tune_plot.py: a missing module, a bad
+// file, a file it cannot write), not a guess at its cause.
 void plot(const std::string& dir, bool quiet) {
   std::vector<std::string> args{dir};
   if (quiet) args.emplace_back("--quiet");
-  std::string why;
-  if (run_python(tune_plot_script(), args, why) != 0) {
-    warning("figures skipped: " + (why.empty() ? std::string("rovsmc_tune_plot.py failed") : why) +
-            " (it needs numpy and matplotlib: scripts/install-deps); tuned.yaml, history.csv "
-            "and the summaries are complete");
+  std::string why, script_stderr;
+  const int status = run_python(tune_plot_script(), args, why, &script_stderr);
+  if (status == 0) {
+    std::cerr << script_stderr;  // a warning of matplotlib's, say: shown as it came
+    return;
   }
+  const std::string said = script_message(script_stderr);
+  std::string what = why.empty() ? said : said.empty() ? why : why + ": " + said;
+  if (what.empty()) what = "rovsmc_tune_plot.py exited with status " + std::to_string(status);
+  warning("figures skipped: " + what + "; tuned.yaml, history.csv and the summaries are complete");
 }
 
 }  // namespace

@@ -173,6 +173,24 @@ TEST(TuneCli, BadTuningFilesExitTwoNamingTheKey) {
   }
 }
 
+// The warning of a failed figure gives the script's own message, not a guess at the cause.
+TEST(TuneCli, AFailedFigureIsReportedWithTheScriptsOwnMessage) {
+  const fs::path dir = fresh_dir("plot_fails");
+  const fs::path script = rovsmc::test::write_file(
+      dir, "fake_plot.py",
+      "import sys\nsys.stderr.write('fake_plot.py: error: cannot write figures/x.png: no space "
+      "left\\n')\nsys.exit(3)\n");
+  const fs::path file = write(dir, tuning("bobyqa", 4, 2));
+  const rovsmc::test::Result r =
+      rovsmc::test::run("ROVSMC_TUNE_PLOT_SCRIPT=" + script.string() + " " + ROVSMC_CLI + " tune " +
+                        file.string() + " -q --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output,
+            "rovsmc: warning: figures skipped: cannot write figures/x.png: no space left; "
+            "tuned.yaml, history.csv and the summaries are complete\n");
+  EXPECT_TRUE(fs::exists(dir / "out" / "tuned.yaml"));
+}
+
 TEST(TuneCli, KeysPrintTheTableOfDocsTuning) {
   const auto r = rovsmc("tune --keys");
   ASSERT_EQ(r.status, 0) << r.output;
