@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
 namespace rovsmc::cli {
 
@@ -130,6 +131,21 @@ std::string script_message(const std::string& text) {
     }
   }
   return error.empty() ? last : error;
+}
+
+std::optional<std::string> run_figures_script(const PythonScript& script,
+                                              const std::vector<std::string>& args) {
+  std::string why, script_stderr;
+  const int status = run_python(script, args, why, &script_stderr);
+  if (status == 0) {
+    std::cerr << script_stderr;
+    return std::nullopt;
+  }
+  const std::string said = script_message(script_stderr);
+  std::string what = why.empty() ? said : said.empty() ? why : why + ": " + said;
+  if (what.empty())
+    what = std::string(script.file_name) + " exited with status " + std::to_string(status);
+  return what;
 }
 
 }  // namespace rovsmc::cli

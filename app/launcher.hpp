@@ -2,6 +2,7 @@
 // script and the interpreter, one fork/exec.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,12 @@ int run_python(const PythonScript& script, const std::vector<std::string>& args,
 /// The message of a script's stderr `text`: the text after "error: " of its last line that has
 /// it, else its last non-empty line (empty if none).
 std::string script_message(const std::string& text);
+
+/// Runs a figures script whose failure is not fatal (a study's or a tuning's numbers stand
+/// without their figures). Nothing when it succeeded (its stderr, a matplotlib warning say, is
+/// shown as it came); else what failed, in the script's own words (script_message), else the
+/// launcher's reason, else its exit status.
+std::optional<std::string> run_figures_script(const PythonScript& script,
+                                              const std::vector<std::string>& args);
 
 }  // namespace rovsmc::cli

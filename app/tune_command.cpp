@@ -40,16 +40,10 @@ std::string rate_text(const std::optional<Evaluation>& e) {
 void plot(const std::string& dir, bool quiet) {
   std::vector<std::string> args{dir};
   if (quiet) args.emplace_back("--quiet");
-  std::string why, script_stderr;
-  const int status = run_python(tune_plot_script(), args, why, &script_stderr);
-  if (status == 0) {
-    std::cerr << script_stderr;  // a warning of matplotlib's, say: shown as it came
-    return;
+  if (const std::optional<std::string> what = run_figures_script(tune_plot_script(), args)) {
+    warning("figures skipped: " + *what +
+            "; tuned.yaml, history.csv and the summaries are complete");
   }
-  const std::string said = script_message(script_stderr);
-  std::string what = why.empty() ? said : said.empty() ? why : why + ": " + said;
-  if (what.empty()) what = "rovsmc_tune_plot.py exited with status " + std::to_string(status);
-  warning("figures skipped: " + what + "; tuned.yaml, history.csv and the summaries are complete");
 }
 
 }  // namespace
