@@ -60,7 +60,8 @@ struct SensorProblem {
 /// The first problem of `parameters` with plant step `step` [s], or none. Every value finite;
 /// noise_std, quantization, rate_hz, latency >= 0; the rate's period 1 / rate_hz and the
 /// latency integer multiples of `step` (whole_steps, time_grid.hpp; they are rounded to the
-/// nearest multiple); ceil(L / P) + 1 <= kMaxSamplesInFlight. `step_name` names the step in messages.
+/// nearest multiple); ceil(L / P) + 1 <= kMaxSamplesInFlight. `step_name` names the step in
+/// messages.
 std::optional<SensorProblem> sensor_problem(const SensorParameters& parameters, double step,
                                             std::string_view step_name = "step");
 
