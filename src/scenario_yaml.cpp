@@ -73,7 +73,7 @@ class TreeBuilder final : public YAML::EventHandler {
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     guarded([&] {
       Tree node;
-      if (!begin(mark, Tree::Kind::kNull, node)) return;
+      begin(mark, Tree::Kind::kNull, node);
       finish(std::move(node), anchor);
     });
   }
@@ -89,7 +89,7 @@ class TreeBuilder final : public YAML::EventHandler {
       }
       Tree node;
       node.scalar = value;
-      if (!begin(mark, Tree::Kind::kScalar, node)) return;
+      begin(mark, Tree::Kind::kScalar, node);
       finish(std::move(node), anchor);
     });
   }
@@ -170,17 +170,15 @@ class TreeBuilder final : public YAML::EventHandler {
          "at most " + std::to_string(kMaxScenarioNesting) + " levels of lists and maps");
   }
 
-  // The origin and checks of a new node at the next place; false when it is a map's key.
-  bool begin(const YAML::Mark& mark, Tree::Kind kind, Tree& node) {
+  // The origin and checks of a new node at the next place, which it returns (a map's key that
+  // is not a scalar is refused).
+  Place begin(const YAML::Mark& mark, Tree::Kind kind, Tree& node) {
     node.kind = kind;
-    if (at_key()) {
-      bad_key(from_.at(mark, open_.back().tree.origin), kind);
-      return false;
-    }
-    const Place p = place();
+    if (at_key()) bad_key(from_.at(mark, open_.back().tree.origin), kind);
+    Place p = place();
     node.origin = from_.at(mark, p.fallback);
     account(node, p.path, p.depth);
-    return true;
+    return p;
   }
 
   // A key that is not a plain name: what it is, without its contents (not read yet).
@@ -221,9 +219,8 @@ class TreeBuilder final : public YAML::EventHandler {
 
   void open(const YAML::Mark& mark, Tree::Kind kind, YAML::anchor_t anchor) {
     Open next;
-    if (!begin(mark, kind, next.tree)) return;
-    const Place p = place();
-    next.path = p.path;
+    Place p = begin(mark, kind, next.tree);
+    next.path = std::move(p.path);
     next.depth = p.depth;
     next.anchor = anchor;
     open_.push_back(std::move(next));
