@@ -60,6 +60,7 @@ add_library(rovsmc
   src/ardusub_pid.cpp
   src/c_api.cpp
   src/closed_loop.cpp
+  src/composition_controller.cpp
   src/control_law.cpp
   src/csv_log.cpp
   src/json_text.cpp

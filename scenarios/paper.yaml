@@ -114,19 +114,22 @@ sensor:
   latency: 0                        # from sampling to delivery [s], a multiple of step
   seed: 1                           # of the noise: an integer in [0, 2^64 - 1]
 
-# Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc`, which
+# Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc | pid`, which
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
 # (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).
 # A controller runs continuously, as in the paper, unless it has `rate_hz: R` (sampled at R Hz,
 # its command held between samples; optional `substeps: N` and `integrator: rk4 | euler`, see
-# docs/kernel.md).
+# docs/kernel.md). `observer.type` and `law.type` compose other estimators and laws (ArduSub's
+# PID, Levant, Kalman; docs/baselines.md).
 controllers:
   antsmc:                           # ASMO (eq. 36) + adaptive NTSMC law (eqs. 37-41)
     observer:
+      type: sliding_mode            # the paper's observer (docs/baselines.md: the others)
       gamma1: 8
       filter_time_constant: 0.005   # equivalent-injection low-pass T_f [s], not in the paper
       gamma2: {adaptive: true, rate: 9, leakage: 0.05, initial: 0}  # p0, eps0, gamma2_hat(0)
     law:
+      type: tsm                     # the paper's law (docs/baselines.md: pid)
       alpha: 9/7
       beta: 1
       k1: 1
@@ -136,10 +139,12 @@ controllers:
       gain: {adaptive: true, rate: 9, leakage: 0.05, initial: 0}    # p, eps, K_hat(0)
   ntsmc:                            # SMO (eq. 62) + NTSMC (eq. 63)
     observer:
+      type: sliding_mode
       gamma1: 8
       gamma2: 3
       filter_time_constant: 0.005
     law:
+      type: tsm
       alpha: 9/7
       beta: 1
       k1: 0
@@ -149,10 +154,12 @@ controllers:
       boundary_layer: 0
   smc:                              # SMO (eq. 62) + SMC (eq. 64)
     observer:
+      type: sliding_mode
       gamma1: 8
       gamma2: 3
       filter_time_constant: 0.005
     law:
+      type: tsm
       alpha: 1
       beta: 1
       k1: 0

@@ -10,6 +10,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "ardusub_pid_fields.hpp"
+#include "estimator_fields.hpp"
 #include "number_text.hpp"
 #include "rovsmc/heading.hpp"
 #include "rovsmc/sampled_controller.hpp"
@@ -187,80 +189,35 @@ double low_pass_alpha(double dt, double cutoff_hz) {
   return dt / (dt + 1.0 / (2.0 * std::numbers::pi * cutoff_hz));
 }
 
-std::optional<ArduSubPidProblem> ardusub_pid_problem(const ArduSubPidParameters& p) {
-  struct Field {
-    const char* name;
-    double value;
-    enum Rule { positive, non_negative, cutoff, lean } rule;
-  };
-  const Field fields[] = {
-      {"period", p.period, Field::positive},
-      {"position_xy_p", p.position_xy_p, Field::positive},
-      {"velocity_xy_p", p.velocity_xy_p, Field::positive},
-      {"velocity_xy_i", p.velocity_xy_i, Field::non_negative},
-      {"velocity_xy_d", p.velocity_xy_d, Field::non_negative},
-      {"velocity_xy_imax", p.velocity_xy_imax, Field::positive},
-      {"velocity_xy_error_filter_hz", p.velocity_xy_error_filter_hz, Field::cutoff},
-      {"velocity_xy_d_filter_hz", p.velocity_xy_d_filter_hz, Field::cutoff},
-      {"acceleration_xy_max", p.acceleration_xy_max, Field::positive},
-      {"speed_xy_max", p.speed_xy_max, Field::positive},
-      {"lean_angle_max", p.lean_angle_max, Field::lean},
-      {"position_z_p", p.position_z_p, Field::positive},
-      {"velocity_z_p", p.velocity_z_p, Field::positive},
-      {"velocity_z_i", p.velocity_z_i, Field::non_negative},
-      {"velocity_z_imax", p.velocity_z_imax, Field::positive},
-      {"velocity_z_error_filter_hz", p.velocity_z_error_filter_hz, Field::cutoff},
-      {"acceleration_z_p", p.acceleration_z_p, Field::positive},
-      {"acceleration_z_i", p.acceleration_z_i, Field::non_negative},
-      {"acceleration_z_d", p.acceleration_z_d, Field::non_negative},
-      {"acceleration_z_imax", p.acceleration_z_imax, Field::positive},
-      {"acceleration_z_error_filter_hz", p.acceleration_z_error_filter_hz, Field::cutoff},
-      {"throttle_filter_hz", p.throttle_filter_hz, Field::cutoff},
-      {"acceleration_z_max", p.acceleration_z_max, Field::positive},
-      {"speed_z_max", p.speed_z_max, Field::positive},
-      {"angle_yaw_p", p.angle_yaw_p, Field::positive},
-      {"yaw_acceleration_max", p.yaw_acceleration_max, Field::positive},
-      {"yaw_error_max", p.yaw_error_max, Field::positive},
-      {"rate_yaw_p", p.rate_yaw_p, Field::positive},
-      {"rate_yaw_i", p.rate_yaw_i, Field::non_negative},
-      {"rate_yaw_d", p.rate_yaw_d, Field::non_negative},
-      {"rate_yaw_imax", p.rate_yaw_imax, Field::positive},
-      {"rate_yaw_target_filter_hz", p.rate_yaw_target_filter_hz, Field::cutoff},
-      {"rate_yaw_error_filter_hz", p.rate_yaw_error_filter_hz, Field::cutoff},
-      {"rate_yaw_d_filter_hz", p.rate_yaw_d_filter_hz, Field::cutoff},
-  };
-  const bool period_ok = std::isfinite(p.period) && p.period > 0.0;
-  for (const Field& f : fields) {
-    const std::string name = f.name;
-    if (!std::isfinite(f.value)) {
-      return ArduSubPidProblem{name, shortest_text(f.value) + " is not a finite number",
-                               "a finite number"};
-    }
-    const std::string out_of_range = shortest_text(f.value) + " is out of range";
-    switch (f.rule) {
-      case Field::positive:
-        if (!(f.value > 0.0)) return ArduSubPidProblem{name, out_of_range, name + " > 0"};
-        break;
-      case Field::non_negative:
-        if (!(f.value >= 0.0)) return ArduSubPidProblem{name, out_of_range, name + " >= 0"};
-        break;
-      case Field::cutoff: {
-        // Below the Nyquist frequency of the period (0: no filter).
-        const double nyquist = period_ok ? 0.5 / p.period : 0.0;
-        if (!(f.value >= 0.0) || (period_ok && f.value >= nyquist)) {
-          return ArduSubPidProblem{
-              name, out_of_range,
-              "0 <= " + name + " < 1 / (2 period) = " + shortest_text(nyquist) + " [Hz]"};
-        }
-        break;
-      }
-      case Field::lean:
-        if (!(f.value > 0.0 && f.value < 0.5 * std::numbers::pi)) {
-          return ArduSubPidProblem{name, out_of_range, "0 < " + name + " < pi / 2 [rad]"};
-        }
-        break;
+namespace {
+
+// Each filter cutoff (detail::kCutoff) against the Nyquist frequency of the period.
+struct NyquistCheck {
+  double period;
+  std::optional<ArduSubPidProblem> problem;
+
+  void number(const detail::Field& f, double v) {
+    if (problem || f.rule.allowed.data() != detail::kCutoff.allowed.data()) return;
+    const double nyquist = 0.5 / period;
+    if (!(v < nyquist)) {
+      const std::string name(f.key);
+      problem = ArduSubPidProblem{
+          name, shortest_text(v) + " is out of range",
+          "0 <= " + name + " < 1 / (2 period) = " + shortest_text(nyquist) + " [Hz]"};
     }
   }
+};
+
+}  // namespace
+
+std::optional<ArduSubPidProblem> ardusub_pid_problem(const ArduSubPidParameters& p) {
+  // The ranges of the one list (ardusub_pid_fields.hpp), then the cutoffs' relation.
+  if (const auto range = detail::parameter_problem(p)) {
+    return ArduSubPidProblem{range->field, range->problem, range->allowed};
+  }
+  NyquistCheck nyquist{p.period, std::nullopt};
+  detail::fields(nyquist, p);
+  if (nyquist.problem) return nyquist.problem;
   for (int i = 0; i < kDof; ++i) {
     const std::string index = "[" + std::to_string(i) + "]";
     for (const auto& [name, scale] : {std::pair{"full_scale_positive", &p.full_scale_positive},

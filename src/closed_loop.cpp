@@ -34,7 +34,14 @@ ClosedLoop::ClosedLoop(const ClosedLoopParameters& p)
   c.thruster_bucket = thrusters_.bucket();
   c.sensor = !p.sensor.ideal();
   // The sampled loop integrates the plant alone; a continuous one needs a compiled law form.
-  c.compiled = c.sampled || (c.form != LawForm::general && !p.controller.open_loop.enabled);
+  // Another composition (composition.hpp) runs as a discrete controller, in the general body.
+  c.compiled = p.controller.paper_composition() &&
+               (c.sampled || (c.form != LawForm::general && !p.controller.open_loop.enabled));
+}
+
+double controller_period(const ClosedLoopParameters& p, double step) {
+  if (p.controller.law_type == LawType::pid) return p.controller.pid.period;
+  return p.sampling.sampled() ? 1.0 / p.sampling.rate_hz : step;
 }
 
 ClosedLoopState ClosedLoop::initial_state(const InitialConditions& initial) const {

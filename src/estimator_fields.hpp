@@ -17,9 +17,12 @@ void fields(A& a, P& p) {
   a.number({"lambda0", "", kPositive, "gain of sgn(e) (Levant 2003: 1.1)"}, p.lambda0);
 }
 
+// The filter's period is not a scenario key: in a controller it is the controller's (each
+// update predicts over the time since the last one, composition_controller.hpp).
+inline constexpr Field kKalmanPeriod{"period", "s", kPositive, "T, one predict + update per T"};
+
 template <class A, either<KalmanParameters> P>
 void fields(A& a, P& p) {
-  a.number({"period", "s", kPositive, "T, one predict + update per period"}, p.period);
   a.per_dof({"acceleration_psd", "(m/s^2)^2 s, (rad/s^2)^2 s", kPositive,
              "q, spectral density of the body-frame acceleration noise"},
             p.acceleration_psd);

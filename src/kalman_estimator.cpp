@@ -66,6 +66,12 @@ Mat4 rotation_matrix(double cos_psi, double sin_psi) {
 }  // namespace
 
 std::optional<ParameterProblem> kalman_problem(const KalmanParameters& parameters) {
+  detail::RangeCheck period;
+  period.number(detail::kKalmanPeriod, parameters.period);
+  if (period.problem) {
+    return ParameterProblem{period.problem->field, period.problem->problem,
+                            period.problem->allowed};
+  }
   return detail::parameter_problem(parameters);
 }
 

@@ -15,6 +15,10 @@ SampledControllerParameters kernel_from_scenario(const Scenario& scenario,
     throw ScenarioError("controller '" + name + "': no such controller in the scenario" +
                         did_you_mean(name, known));
   }
+  if (!c->parameters.paper_composition()) {
+    throw ScenarioError("controllers." + name + ": " +
+                        kernel_composition_refusal(c->parameters));
+  }
   if (!c->sampling.sampled()) {
     throw ScenarioError("controllers." + name +
                         ": a continuous controller (no rate_hz), but the kernel runs once per "

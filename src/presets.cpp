@@ -52,6 +52,13 @@ ControllerParameters open_loop_preset() {
   return c;
 }
 
+ControllerParameters pid_preset() {
+  ControllerParameters c = ntsmc_preset();
+  c.estimator = EstimatorType::kalman;
+  c.law_type = LawType::pid;
+  return c;
+}
+
 ControllerParameters preset(PresetId id) {
   switch (id) {
     case PresetId::antsmc:
@@ -60,6 +67,8 @@ ControllerParameters preset(PresetId id) {
       return ntsmc_preset();
     case PresetId::smc:
       return smc_preset();
+    case PresetId::pid:
+      return pid_preset();
     case PresetId::open_loop:
       break;
   }

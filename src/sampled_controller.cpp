@@ -52,8 +52,18 @@ void validate(const SampledControllerParameters& p) {
   }
 }
 
+std::string kernel_composition_refusal(const ControllerParameters& c) {
+  return std::string("observer.type ") + name(c.estimator) + " with law.type " + name(c.law_type) +
+         ": the controller kernel (and the C API and rovsmc.Controller on it) runs the paper's "
+         "composition, observer.type sliding_mode with law.type tsm; this one runs in the "
+         "simulation (rovsmc run, study, tune, rovsmc.simulate; docs/baselines.md)";
+}
+
 SampledControllerParameters sampled_controller_parameters(const ClosedLoopParameters& loop,
                                                           double step) {
+  if (!loop.controller.paper_composition()) {
+    throw std::invalid_argument(kernel_composition_refusal(loop.controller));
+  }
   if (!loop.sampling.sampled()) {
     throw std::invalid_argument(
         "a continuous controller (sampling.rate_hz = 0) has no control period; a kernel needs "

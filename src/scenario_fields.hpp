@@ -188,6 +188,13 @@ class RangeCheck {
                         "AllocationMethod::pseudoinverse or AllocationMethod::wls"};
     }
   }
+  template <class T>
+  void choice(const Field& f, T v) {
+    if (!problem && *name_of(names_table(v), v) == '\0') {
+      problem = Problem{name(f.key), std::to_string(static_cast<int>(v)) + " is out of range",
+                        std::string(f.rule.allowed)};
+    }
+  }
   // The count against the layout: layout_problem().
   void per_thruster(const Field& f, const ThrustVector& v, int count) {
     if (!problem && (count < 0 || count > kMaxThrusters)) {
@@ -433,10 +440,52 @@ void fields(A& a, L& l) {
   a.gain({"gain", "m/s^2, rad/s^2", kNonNegative, "switching gain K"}, l.gain);
 }
 
+/// The fields of one variant of a choice (an estimator's keys, a law's): visited as they are by
+/// every archive that has no variant(); an archive with one, a.variant(type, which, chosen,
+/// visit) with the two names, decides (the writer writes the chosen variant only; the reader
+/// refuses the keys of one not chosen; the key table notes which variant a key belongs to).
+template <class A, class T, class Visit>
+void variant(A& a, const Field& type, T chosen, T which, Visit&& visit) {
+  if constexpr (requires { a.variant(type, "", "", visit); }) {
+    a.variant(type, name_of(names_table(which), which), name_of(names_table(chosen), chosen),
+              visit);
+  } else {
+    visit(a);
+  }
+}
+
+// A controller's composition (composition.hpp): `type` chooses, and only the keys of the
+// chosen estimator and law apply.
+inline constexpr Rule kEstimatorTypeName{[](double) { return true; }, names_text<kEstimatorTypes>};
+inline constexpr Rule kLawTypeName{[](double) { return true; }, names_text<kLawTypes>};
+inline constexpr Field kEstimatorType{
+    "type", "", kEstimatorTypeName,
+    "the estimator: sliding_mode (SMO/ASMO by gamma2), Levant's differentiator, Kalman, ideal"};
+inline constexpr Field kLawType{"type", "", kLawTypeName,
+                                "the law: tsm (SMC/NTSMC/ANTSMC) or ArduSub's pid"};
+
+// The other parts' lists (estimator_fields.hpp, ardusub_pid_fields.hpp, included at the end).
+template <class A, either<LevantParameters> P>
+void fields(A& a, P& p);
+template <class A, either<KalmanParameters> P>
+void fields(A& a, P& p);
+template <class A, either<ArduSubPidParameters> P>
+void fields(A& a, P& p);
+
 template <class A, either<ControllerParameters> C>
 void fields(A& a, C& c) {
-  a.section("observer", [&](auto& s) { fields(s, c.observer); });
-  a.section("law", [&](auto& s) { fields(s, c.law); });
+  using enum EstimatorType;
+  a.section("observer", [&](auto& s) {
+    s.choice(kEstimatorType, c.estimator);
+    variant(s, kEstimatorType, c.estimator, sliding_mode, [&](auto& v) { fields(v, c.observer); });
+    variant(s, kEstimatorType, c.estimator, levant, [&](auto& v) { fields(v, c.levant); });
+    variant(s, kEstimatorType, c.estimator, kalman, [&](auto& v) { fields(v, c.kalman); });
+  });
+  a.section("law", [&](auto& s) {
+    s.choice(kLawType, c.law_type);
+    variant(s, kLawType, c.law_type, LawType::tsm, [&](auto& v) { fields(v, c.law); });
+    variant(s, kLawType, c.law_type, LawType::pid, [&](auto& v) { fields(v, c.pid); });
+  });
 }
 
 // A scenario's controller runs continuously unless it has rate_hz; substeps 0 is "period /
@@ -498,3 +547,8 @@ void fields(A& a, K& k) {
 }
 
 }  // namespace rovsmc::detail
+
+// The lists of the other compositions' parts (composition.hpp), which read this file's rules:
+// at the end, so that either header may be included first.
+#include "ardusub_pid_fields.hpp"  // IWYU pragma: export
+#include "estimator_fields.hpp"    // IWYU pragma: export

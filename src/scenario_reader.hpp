@@ -72,6 +72,7 @@ class Reader : public NodeReader {
   void check_time_constants(const Scenario& s) const;
   void check_sensor(const Scenario& s) const;
   void check_sampling(const Scenario& s) const;
+  void check_compositions(const Scenario& s) const;
 
   WorkLimits limits_;
 };
@@ -120,6 +121,32 @@ class FieldReader {
   }
   void choice(const Field& f, AllocationMethod& out) {
     choice_in<kAllocationMethods>(f, out, "allocation method", "an allocation method");
+  }
+  // A composition's type (composition.hpp): optional even without a preset (the paper's).
+  template <class T>
+  void choice(const Field& f, T& out) {
+    if (const Tree* n = node_.find(f.key)) {
+      static constexpr auto names = names_of(names_table(T{}));
+      out = *value_named(names_table(T{}),
+                         r_.name_in(*n, join(path_, f.key), f.key, "a type", names));
+    }
+  }
+  // The keys of a variant not chosen are refused, naming the type that has them.
+  template <class Visit>
+  void variant(const Field& type, std::string_view which, std::string_view chosen, Visit&& visit) {
+    if (which == chosen) {
+      visit(*this);
+      return;
+    }
+    for (std::string_view key : keys_of(visit)) {
+      if (const Tree* n = node_.find(key)) {
+        const std::string t(type.key);
+        r_.fail(n->origin, join(path_, key),
+                "'" + std::string(key) + "' is a key of " + t + " " + std::string(which) +
+                    ", and this one's " + t + " is " + std::string(chosen),
+                t + ": " + std::string(which) + " with it, or not this key");
+      }
+    }
   }
   // A name of `Table` (names.hpp), with the reader's message for any other.
   template <const auto& Table, class T>

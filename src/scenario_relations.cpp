@@ -26,6 +26,7 @@ void Reader::check_relations(const Scenario& s) const {
   check_time_constants(s);
   check_sensor(s);
   check_sampling(s);
+  check_compositions(s);
   check_open_loop(s);
   check_allocation(s);
 }
@@ -236,6 +237,7 @@ void Reader::check_sampling(const Scenario& s) const {
                         " steps, and as many kernel sub-steps by default",
                     "at most 100000 sub-steps: a higher rate_hz, or substeps given explicitly");
     }
+    if (!c.parameters.paper_composition()) continue;  // no kernel sub-steps: check_compositions
     const int substeps = c.sampling.resolved_substeps(h);
     const double substep = whole * h / substeps;
     const double t_f = c.parameters.observer.filter_time_constant;
@@ -248,6 +250,59 @@ void Reader::check_sampling(const Scenario& s) const {
                         " s long, more than observer.filter_time_constant = " + number_text(t_f),
                     "substeps >= period / filter_time_constant = " + rounded(whole * h / t_f) +
                         " (the kernel's sub-step must resolve the filter)");
+    }
+  }
+}
+
+// A composition other than the paper's (composition.hpp) is a discrete controller: no kernel
+// sub-steps, no open loop; pid runs at its law.period (not rate_hz), no shorter than a plant
+// step, with filters below its Nyquist frequency, on thrusters that saturate (its full scale).
+void Reader::check_compositions(const Scenario& s) const {
+  const double h = s.simulation.step;
+  for (const NamedController& c : s.controllers) {
+    const ControllerParameters& p = c.parameters;
+    if (p.paper_composition()) continue;
+    const std::string path = join("controllers", c.name);
+    const std::string law_type = path + ".law.type";
+    const std::string observer_type = path + ".observer.type";
+    const std::string composition =
+        std::string("observer.type ") + name(p.estimator) + " with law.type " + name(p.law_type);
+    if (p.open_loop.enabled) {
+      fail_relation(
+          {law_type, observer_type}, path,
+          "preset open_loop runs no estimator and no law, and " + composition + " is given",
+          "the open loop without observer.type and law.type");
+    }
+    if (c.sampling.substeps != 0 || c.sampling.integrator != Integrator::rk4) {
+      const std::string k =
+          join(path, c.sampling.substeps != 0 ? kSamplingSubsteps.key : kSamplingIntegrator.key);
+      fail_relation({k}, k,
+                    "kernel sub-steps are the paper's sampled observer's, and this controller is " +
+                        composition,
+                    "neither substeps nor integrator (the estimator steps once per update)");
+    }
+    if (p.law_type != LawType::pid) continue;
+    if (c.sampling.sampled()) {
+      const std::string k = join(path, kSamplingRate.key);
+      fail_relation({k}, k, "pid runs at its law.period, and rate_hz is given",
+                    "law.period: 1 / rate_hz instead (ArduSub's: 0.0025)");
+    }
+    const std::string period = path + ".law.period";
+    if (!(p.pid.period >= h)) {
+      fail_relation(
+          {period, "simulation.step"}, period,
+          number_text(p.pid.period) + " s is shorter than simulation.step = " + number_text(h),
+          "law.period >= simulation.step");
+    }
+    if (const auto problem = ardusub_pid_problem(p.pid)) {
+      const std::string k = path + ".law." + problem->field;
+      fail_relation({k, period}, k, problem->problem, problem->allowed);
+    }
+    if (!s.loop.thrusters.saturate) {
+      fail_relation({"thrusters.saturate", law_type}, law_type,
+                    "pid maps its normalized outputs to each DOF's largest force, and the "
+                    "thrusters do not saturate",
+                    "thrusters.saturate: true with law.type pid");
     }
   }
 }

@@ -47,6 +47,15 @@ class FieldWriter {
   void count(const Field& f, int v) { key(f.key) << std::to_string(v); }
   void choice(const Field& f, Integrator v) { key(f.key) << name(v); }
   void choice(const Field& f, AllocationMethod v) { key(f.key) << name(v); }
+  template <class T>
+  void choice(const Field& f, T v) {
+    key(f.key) << name_of(names_table(v), v);
+  }
+  // Only the chosen estimator's and law's keys are written.
+  template <class Visit>
+  void variant(const Field&, std::string_view which, std::string_view chosen, Visit&& visit) {
+    if (which == chosen) visit(*this);
+  }
   void per_thruster(const Field& f, const ThrustVector& v, int count) {
     key(f.key);
     if (count == 0) {
@@ -106,7 +115,9 @@ class FieldWriter {
       out_ << c.name << YAML::Value << YAML::BeginMap;
       open_loop(c.parameters.open_loop);
       fields(*this, c.parameters);
-      if (c.sampling.sampled()) {  // continuous controllers have no rate_hz key
+      if (c.sampling.sampled() && !c.parameters.paper_composition()) {
+        number(kSamplingRate, c.sampling.rate_hz);  // another composition: no kernel sub-steps
+      } else if (c.sampling.sampled()) {            // continuous controllers have no rate_hz key
         ControllerSampling resolved = c.sampling;
         resolved.substeps = c.sampling.resolved_substeps(step_);
         fields(*this, resolved);
@@ -168,6 +179,17 @@ class KeyTable {
   }
   void choice(const Field& f, Integrator v) { row(f, name(v), range(f)); }
   void choice(const Field& f, AllocationMethod v) { row(f, name(v), range(f)); }
+  template <class T>
+  void choice(const Field& f, T v) {
+    row(f, name_of(names_table(v), v), range(f));
+  }
+  // A variant's keys, each noted with the type that has them.
+  template <class Visit>
+  void variant(const Field& type, std::string_view which, std::string_view, Visit&& visit) {
+    KeyTable sub(out_, prefix_, from_preset_);
+    sub.variant_ = std::string(type.key) + ": " + std::string(which);
+    visit(sub);
+  }
   void per_thruster(const Field& f, const ThrustVector& v, int count) {
     row(f, count == 0 ? number_text(v[0]) : "", range(f) + ", one number or one per thruster");
   }
@@ -204,8 +226,8 @@ class KeyTable {
   }
   void controllers(std::string_view key, const std::vector<NamedController>& list) {
     const std::string prefix = join(prefix_, key) + ".NAME";
-    out_ += "| `" + prefix + ".preset` | | NAME | antsmc, ntsmc, smc or open_loop | " +
-            "the preset that gives the missing keys |\n";
+    out_ += "| `" + prefix + ".preset` | | NAME | " + std::string(names_text<kPresetNames>) +
+            " | " + "the preset that gives the missing keys |\n";
     const OpenLoopParameters none;
     KeyTable open_loop(out_, prefix, false);
     open_loop.row(kOpenLoopTau, "0", range(kOpenLoopTau));
@@ -234,13 +256,15 @@ class KeyTable {
   }
   void row(const Field& f, const std::string& value, const std::string& allowed) {
     out_ += "| `" + join(prefix_, f.key) + "` | " + std::string(f.unit) + " | " +
-            (from_preset_ ? "preset" : value) + " | " + allowed + " | " + cell(f.meaning) + " |\n";
+            (from_preset_ ? "preset" : value) + " | " + allowed + " | " +
+            (variant_.empty() ? "" : "(" + variant_ + ") ") + cell(f.meaning) + " |\n";
   }
 
   std::string& out_;
   std::string prefix_;
   bool from_preset_;
   std::string inherited_;  // a layout's thruster: its numbers default to this section's
+  std::string variant_;    // "type: levant": the variant whose keys these are
 };
 
 }  // namespace

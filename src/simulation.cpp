@@ -97,6 +97,10 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
     });
     if (ran) return result;
   }
+  if (!loop.parameters().controller.paper_composition()) {
+    detail::CompositionPolicy controller(loop, measurement, initial, settings.step);
+    return detail::simulation_loop(loop, measurement, controller, initial, settings, sink);
+  }
   if (loop.parameters().sampling.sampled()) {
     detail::ZeroOrderHoldKernel<0> controller(loop, measurement, initial, settings.step);
     return detail::simulation_loop(loop, measurement, controller, initial, settings, sink);

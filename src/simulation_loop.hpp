@@ -16,6 +16,7 @@
 
 #include "rovsmc/closed_loop.hpp"
 #include "rovsmc/compiled_configuration.hpp"
+#include "rovsmc/composition_controller.hpp"
 #include "rovsmc/metrics.hpp"
 #include "rovsmc/packet.hpp"
 #include "rovsmc/rk4.hpp"
@@ -133,6 +134,22 @@ class ContinuousController {
   const Measurement& measurement_;
 };
 
+// A discrete controller's update `r` (SampledControllerResult, CompositionOutput) as the outputs
+// held until its next update, and those outputs at an instant of the plant's.
+template <class Update>
+void hold(const Update& r, ClosedLoopOutputs& held) {
+  held.tau = r.tau;
+  held.command = r.command;
+  held.sliding_variable = r.sliding_variable;
+  held.allocation_iterations = r.allocation_iterations;
+  held.allocation_converged = r.allocation_converged;
+}
+inline void held_outputs(const ClosedLoopOutputs& held, const TimeSignals& signals,
+                         ClosedLoopOutputs& out) {
+  out = held;
+  out.reference = signals.reference.value;
+}
+
 // The kernel of sampled_controller.hpp, updated every `every` steps on the position measured at
 // that instant; between samples its command is held (zero-order hold) and only the plant moves,
 // with the thrusters of the bucket `Bucket` (0: read at run time).
@@ -165,11 +182,7 @@ class ZeroOrderHoldKernel {
     const SampledControllerResult& r =
         kernel_.update(t, measurement_.position(x), signals.reference);
     x.controller() = kernel_.state().x;
-    held_.tau = r.tau;
-    held_.command = r.command;
-    held_.sliding_variable = r.sliding_variable;
-    held_.allocation_iterations = r.allocation_iterations;
-    held_.allocation_converged = r.allocation_converged;
+    hold(r, held_);
   }
   [[gnu::always_inline]] void rhs(const TimeSignals& signals, const ClosedLoopState& x,
                                   ClosedLoopState& dx, ClosedLoopOutputs& out) const {
@@ -178,13 +191,11 @@ class ZeroOrderHoldKernel {
     } else {
       loop_.plant_derivative(signals, x, held_.command, dx);
     }
-    out = held_;
-    out.reference = signals.reference.value;
+    held_outputs(held_, signals, out);
   }
   void final_outputs(const TimeSignals& signals, const ClosedLoopState&,
                      ClosedLoopOutputs& out) const {
-    out = held_;
-    out.reference = signals.reference.value;
+    held_outputs(held_, signals, out);
   }
 
  private:
@@ -192,6 +203,91 @@ class ZeroOrderHoldKernel {
   const Measurement& measurement_;
   std::int64_t every_;
   SampledController kernel_;
+  ClosedLoopOutputs held_;
+};
+
+// A composition other than the paper's (composition_controller.hpp): updated at the instants
+// of its UpdateClock on the position measured then, its command held in between; the plant
+// moves, and with it the paper's observer when it is the estimator (driven by the held
+// measurement and command, as in the continuous loop) and the tsm law's K (eq. 40, with the
+// held s). The other estimators' estimates are written into the state's eta_hat and nu_hat at
+// each update (their rates zero), so that the metrics and the log see them.
+class CompositionPolicy {
+ public:
+  CompositionPolicy(const ClosedLoop& loop, const Measurement& measurement,
+                    const InitialConditions& initial, double step)
+      : loop_(loop),
+        measurement_(measurement),
+        clock_(controller_period(loop.parameters(), step), step),
+        h_(step),
+        controller_(loop.controller(), loop.nominal_model(),
+                    static_cast<double>(clock_.steps_lo()) * step,
+                    static_cast<double>(clock_.steps_hi()) * step),
+        sliding_mode_(loop.parameters().controller.estimator == EstimatorType::sliding_mode),
+        tsm_(loop.parameters().controller.law_type == LawType::tsm) {
+    controller_.reset(initial.eta_hat, initial.nu_hat);
+  }
+  Configuration body() const {
+    Configuration c = loop_.configuration();
+    c.compiled = false;
+    return c;
+  }
+
+  void sample(std::int64_t k, double t, ClosedLoopState& x) {
+    if (!clock_.due(k)) return;
+    TimeSignals signals;
+    loop_.time_signals(t, signals);
+    CompositionInputs in;
+    in.dt = static_cast<double>(k - last_update_) * h_;
+    if (last_update_ < 0) in.dt = static_cast<double>(clock_.steps_lo()) * h_;
+    last_update_ = k;
+    in.measured = measurement_.ideal() ? PositionMeasurement::of(x.eta()) : measurement_.held();
+    in.reference = signals.reference;
+    in.true_nu = x.nu();
+    in.observer_eta_hat = x.eta_hat();
+    in.observer_nu_hat = x.nu_hat();
+    in.switching_gain = x.switching_gain();
+    // The IMU's vertical acceleration: the plant's w_dot under the command held until now
+    // (with roll and pitch zero, the earth-z acceleration).
+    ClosedLoopState dx;
+    loop_.plant_derivative(signals, x, held_.command, dx);
+    in.acceleration_z = dx.nu()[2];
+    const CompositionOutput& r = controller_.update(in);
+    if (!sliding_mode_) {
+      x.eta_hat() = r.eta_hat;
+      x.nu_hat() = r.nu_hat;
+    }
+    hold(r, held_);
+  }
+  [[gnu::always_inline]] void rhs(const TimeSignals& signals, const ClosedLoopState& x,
+                                  ClosedLoopState& dx, ClosedLoopOutputs& out) const {
+    loop_.plant_derivative(signals, x, held_.command, dx);  // (its controller rates zero)
+    if (sliding_mode_) {
+      const PositionMeasurement measured =
+          measurement_.ideal() ? PositionMeasurement::of(x.eta()) : measurement_.held();
+      const OutputFeedbackLaw& c = loop_.controller();
+      c.derivative(x, c.inputs(measured, held_.command, held_.sliding_variable), dx);
+      if (!tsm_) dx.switching_gain().setZero();
+    } else if (tsm_) {
+      dx.switching_gain() = loop_.parameters().controller.law.gain.derivative(
+          x.switching_gain(), held_.sliding_variable);
+    }
+    held_outputs(held_, signals, out);
+  }
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState&,
+                     ClosedLoopOutputs& out) const {
+    held_outputs(held_, signals, out);
+  }
+
+ private:
+  const ClosedLoop& loop_;
+  const Measurement& measurement_;
+  UpdateClock clock_;
+  double h_;
+  CompositionController controller_;
+  bool sliding_mode_;
+  bool tsm_;
+  std::int64_t last_update_ = -1;
   ClosedLoopOutputs held_;
 };
 

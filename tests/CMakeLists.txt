@@ -17,6 +17,7 @@ add_executable(rovsmc_unit_tests
   test_ardusub_pid.cpp
   test_observer.cpp
   test_estimators.cpp
+  test_composition.cpp
   test_metrics.cpp
   test_json_text.cpp
   test_output.cpp

@@ -203,7 +203,9 @@ TEST(Presets, ByName) {
   ASSERT_TRUE(preset("ntsmc").has_value());
   ASSERT_TRUE(preset("smc").has_value());
   EXPECT_FALSE(preset("ANTSMC").has_value());
-  EXPECT_FALSE(preset("pid").has_value());
+  ASSERT_TRUE(preset("pid").has_value());  // ArduSub's baseline (docs/baselines.md)
+  EXPECT_EQ(preset("pid")->law_type, LawType::pid);
+  EXPECT_FALSE(preset("PID").has_value());
   EXPECT_FALSE(preset("").has_value());
   EXPECT_TRUE(preset("antsmc")->law.gain.adaptive);
   EXPECT_EQ(preset("smc")->law.alpha, Vec4::Constant(1.0));

@@ -1139,10 +1139,10 @@ TEST(ScenarioErrors, UnknownControllerWithoutPreset) {
   const std::string e = error_of([&] { load_scenario(path); });
   EXPECT_TRUE(contains(e, path + ":2:3: controllers.mine: 'mine' is not a preset name and has no "
                                  "'preset' key"));
-  EXPECT_TRUE(contains(e, "antsmc, ntsmc, smc or open_loop"));
+  EXPECT_TRUE(contains(e, "antsmc, ntsmc, smc, pid or open_loop"));
   EXPECT_EQ(parse_error("controllers: {mine: {preset: ntmsc}}\n"),
             "x.yaml:1:30: controllers.mine.preset: unknown preset 'ntmsc' (did you mean "
-            "'ntsmc'?); allowed: antsmc, ntsmc, smc, open_loop");
+            "'ntsmc'?); allowed: antsmc, ntsmc, smc, pid, open_loop");
 }
 
 TEST(ScenarioErrors, ControllerNamesAndSet) {

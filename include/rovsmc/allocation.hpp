@@ -52,6 +52,10 @@ inline constexpr std::array<Named<AllocationMethod>, 2> kAllocationMethods{{
     {"wls", AllocationMethod::wls},
 }};
 
+constexpr const auto& names_table(AllocationMethod) {
+  return kAllocationMethods;
+}
+
 /// The method's name.
 constexpr const char* name(AllocationMethod method) {
   return name_of(kAllocationMethods, method);

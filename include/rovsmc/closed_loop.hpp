@@ -133,6 +133,11 @@ struct ClosedLoopParameters {
 /// if given, else nominal_scale x plant.
 VehicleParameters nominal_parameters(const ClosedLoopParameters& parameters);
 
+/// The update period of a controller other than the paper's composition (composition.hpp) on
+/// a plant grid of `step`: pid's law period (ArduSub's 1/400 s), else 1 / rate_hz when it is
+/// sampled, else one plant step [s].
+double controller_period(const ClosedLoopParameters& parameters, double step);
+
 /// Initial values (Section IV: eta = -0.2, nu = 0, eta_hat = 0, nu_hat = -0.2).
 struct InitialConditions {
   Vec4 eta = Vec4::Constant(-0.2);

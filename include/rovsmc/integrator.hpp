@@ -28,6 +28,10 @@ inline constexpr std::array<Named<Integrator>, 2> kIntegrators{{
 }};
 
 /// The method's name.
+constexpr const auto& names_table(Integrator) {
+  return kIntegrators;
+}
+
 constexpr const char* name(Integrator integrator) {
   return name_of(kIntegrators, integrator);
 }

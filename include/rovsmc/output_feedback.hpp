@@ -210,7 +210,10 @@ class OutputFeedbackLaw {
     }
   }
 
-  // f_cmd of tau into `out`, with the iterations: the one allocation of both outputs.
+ public:
+  /// f_cmd of tau into `out` (its command and allocation_*), with the iterations: the one
+  /// allocation of both outputs, for this law's and every other composition's
+  /// (composition_controller.hpp).
   template <class Config = RunTime, class Output>
   [[gnu::always_inline]] void allocate(const Vec4& tau, Output& out) const {
     const Allocator& allocator = thrusters_.allocator();
@@ -233,6 +236,7 @@ class OutputFeedbackLaw {
     out.allocation_converged = a.converged;
   }
 
+ private:
   ControllerParameters parameters_;
   Thrusters thrusters_;
   Observer observer_;

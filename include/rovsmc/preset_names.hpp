@@ -5,17 +5,20 @@
 
 #include <array>
 
+#include "rovsmc/composition.hpp"
 #include "rovsmc/names.hpp"
 
 namespace rovsmc {
 
-/// A preset: the paper's three observer-controller pairs (Table II) and the open loop.
-enum class PresetId : unsigned char { antsmc, ntsmc, smc, open_loop };
+/// A preset: the paper's three observer-controller pairs (Table II), ArduSub's PID baseline and
+/// the open loop.
+enum class PresetId : unsigned char { antsmc, ntsmc, smc, pid, open_loop };
 
-inline constexpr std::array<Named<PresetId>, 4> kPresetNames{{
+inline constexpr std::array<Named<PresetId>, 5> kPresetNames{{
     {"antsmc", PresetId::antsmc},
     {"ntsmc", PresetId::ntsmc},
     {"smc", PresetId::smc},
+    {name_of(kLawTypes, LawType::pid), PresetId::pid},  // the law it runs
     {"open_loop", PresetId::open_loop},
 }};
 

@@ -1,11 +1,16 @@
 // The paper's three observer-controller pairs (Table II) as parameter presets of the single
-// observer and the single control law.
+// observer and the single control law, and the baseline compositions (composition.hpp): pid,
+// ArduSub's cascade on a Kalman filter.
 #pragma once
 
 #include <optional>
 #include <string_view>
 
+#include "rovsmc/ardusub_pid.hpp"
+#include "rovsmc/composition.hpp"
 #include "rovsmc/control_law.hpp"
+#include "rovsmc/kalman_estimator.hpp"
+#include "rovsmc/levant_differentiator.hpp"
 #include "rovsmc/observer.hpp"
 #include "rovsmc/preset_names.hpp"
 
@@ -25,11 +30,24 @@ struct OpenLoopParameters {
   double start_time = 0.0;                     ///< [s]
 };
 
-/// One output-feedback controller: an observer and a control law (or, in open loop, neither).
+/// One output-feedback controller: an estimator and a control law (or, in open loop, neither).
+/// `estimator` and `law_type` choose the composition; each part's parameters are used only when
+/// it is chosen (the paper's: sliding_mode + tsm, `observer` and `law`).
 struct ControllerParameters {
-  ObserverParameters observer;
-  ControlLawParameters law;
+  EstimatorType estimator = EstimatorType::sliding_mode;
+  ObserverParameters observer;  ///< sliding_mode
+  LevantParameters levant;      ///< levant
+  KalmanParameters kalman;      ///< kalman (its period is the controller's: composition)
+  LawType law_type = LawType::tsm;
+  ControlLawParameters law;      ///< tsm
+  ArduSubPidParameters pid;      ///< pid (its output scale is set from the thrusters)
   OpenLoopParameters open_loop;  ///< off, except in the open_loop preset
+
+  /// The paper's composition (sliding_mode + tsm), which runs in the continuous loop, the
+  /// compiled bodies and the sampled kernel; every other one is a discrete controller.
+  bool paper_composition() const {
+    return estimator == EstimatorType::sliding_mode && law_type == LawType::tsm;
+  }
 };
 
 /// ANTSMC: adaptive gamma2 (ASMO, eq. 36) and adaptive K, k1 = k2 = 1, alpha = 9/7.
@@ -42,6 +60,9 @@ ControllerParameters smc_preset();
 /// Open loop (OpenLoopParameters, enabled) with a zero force; the observer and law parameters
 /// are NTSMC's, unused.
 ControllerParameters open_loop_preset();
+/// ArduSub's cascaded PID with its Sub defaults on a Kalman filter (what a BlueROV2 flies: an
+/// EKF's velocity into AC_PosControl), at ArduSub's 400 Hz.
+ControllerParameters pid_preset();
 
 /// The preset's parameters.
 ControllerParameters preset(PresetId id);

@@ -36,6 +36,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "rovsmc/integrator.hpp"
 #include "rovsmc/output_feedback.hpp"
@@ -137,6 +138,9 @@ void validate(const SampledControllerParameters& parameters);
 /// same parameters gives the simulation's commands bit for bit. Throws std::invalid_argument
 /// when loop.sampling is continuous (rate_hz 0: no period). Does not validate (the kernel's
 /// constructor does).
+/// Why the kernel refuses a composition other than the paper's (composition.hpp).
+std::string kernel_composition_refusal(const ControllerParameters& controller);
+
 SampledControllerParameters sampled_controller_parameters(const ClosedLoopParameters& loop,
                                                           double step);
 

@@ -475,7 +475,11 @@ class PyController {
   // the scenario's validation (a multiple of the step), as `--set controllers.NAME.rate_hz=R`.
   static PyScenario with_rate(const PyScenario& scenario, const std::string& name,
                               std::optional<double> rate_hz) {
-    if (!rate_hz && scenario.controller(name).sampling.sampled()) return scenario;
+    const NamedController& c = scenario.controller(name);
+    if (!c.parameters.paper_composition()) {
+      throw ScenarioError("controllers." + name + ": " + kernel_composition_refusal(c.parameters));
+    }
+    if (!rate_hz && c.sampling.sampled()) return scenario;
     const double rate = rate_hz.value_or(1.0 / SampledControllerParameters{}.period);
     return scenario.with_overrides({"controllers." + name + ".rate_hz=" + format_double(rate)});
   }

@@ -31,7 +31,16 @@ SENSORS = {
     "noisy": {"noise_std": [0.005, 0.005, 0.005, 0.0087], "rate_hz": 50, "latency": 0.02,
               "seed": 7},
 }
-CONTROLLERS = ("antsmc", "ntsmc", "smc")
+CONTROLLERS = ("antsmc", "ntsmc", "smc")  # the paper's (what `rovsmc paper` runs)
+# The other compositions (docs/baselines.md): ArduSub's PID and the paper's laws on the other
+# estimators, each a controller of every row's scenario. A sampled row runs the PID at 100 Hz
+# through its law.period (pid has no rate_hz), the others at rate_hz.
+COMPOSITIONS = {
+    "pid": "preset: pid",  # ArduSub's cascade on a Kalman filter
+    "antsmc_levant": "preset: antsmc, observer: {type: levant, lipschitz: 20}",
+    "smc_ideal": "preset: smc, observer: {type: ideal}",
+}
+RUN_CONTROLLERS = CONTROLLERS + tuple(COMPOSITIONS)  # every controller of a row's scenario
 DURATION = 0.2  # [s] of every run: long enough for several control periods and sensor samples
 
 
@@ -71,6 +80,10 @@ class Configuration:
         lines.append("controllers:")
         for name in CONTROLLERS:
             lines.append(f"  {name}: {{rate_hz: {rate}}}" if rate else f"  {name}: {{}}")
+        for name, keys in COMPOSITIONS.items():
+            if rate:
+                keys += f", law: {{period: {1 / rate}}}" if name == "pid" else f", rate_hz: {rate}"
+            lines.append(f"  {name}: {{{keys}}}")
         return "\n".join(lines) + "\n"
 
 

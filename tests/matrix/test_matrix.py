@@ -18,7 +18,8 @@ from pathlib import Path
 
 import pytest
 
-from matrix import CONTROLLERS, DURATION, SAMPLINGS, VEHICLES, configurations
+from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, RUN_CONTROLLERS, SAMPLINGS, VEHICLES,
+                    configurations)
 
 CONFIGURATIONS = configurations()
 IDS = [c.id for c in CONFIGURATIONS]
@@ -102,8 +103,8 @@ def test_run(config, tmp_path):
     cli("run", "--scenario", scenario, "--out", tmp_path / "out", "-q")
     document = json.loads((tmp_path / "out" / "metrics.json").read_text())
     runs = metrics_runs(document)
-    assert sorted(runs) == sorted(CONTROLLERS)
-    for name in CONTROLLERS:
+    assert sorted(runs) == sorted(RUN_CONTROLLERS)
+    for name in RUN_CONTROLLERS:
         header, rows = check_run_csv(tmp_path / "out" / f"{name}.csv", config.thrusters)
         assert float(rows[-1][0]) == pytest.approx(DURATION)
         check_metrics_entry(runs[name], config.thrusters, f"metrics.json {name}")
@@ -141,7 +142,7 @@ def check_no_warning_but_sanity(stderr):
 
 def check_study_outputs(directory, thrusters, figures, samples=2):
     header, rows = read_csv_rows(directory / "runs.csv")
-    assert len(rows) == samples * len(CONTROLLERS)
+    assert len(rows) == samples * len(RUN_CONTROLLERS)
     status = header.index("status")
     assert all(row[status] == "ok" for row in rows), rows
     summary = json.loads((directory / "summary.json").read_text())
@@ -248,10 +249,16 @@ def test_kernel_and_c_api(config, tmp_path):
     if not probe:
         pytest.skip("ROVSMC_MATRIX_PROBE is not set (run the matrix through ctest)")
     scenario = write_scenario(config, tmp_path)
-    for name in CONTROLLERS:
+    for name in RUN_CONTROLLERS:
         result = subprocess.run([probe, scenario, name, "40"], capture_output=True, text=True)
         assert result.returncode == 0, result.stderr
         report = json.loads(result.stdout)
+        if name in COMPOSITIONS:
+            # The kernel runs the paper's composition only: both paths refuse the others.
+            refused = report["refused"]
+            assert "law.type" in refused["cpp"] and "law.type" in refused["c"], refused
+            assert refused["c_status"] != 0
+            continue
         if not config.sampled:
             # A continuous controller has no control period: both paths refuse it, saying so.
             refused = report["refused"]
@@ -289,7 +296,7 @@ def test_python_simulate(config, tmp_path):
     scenario_path = write_scenario(config, tmp_path)
     scenario = rovsmc.load_scenario(str(scenario_path))
     cli("run", "--scenario", scenario_path, "--out", tmp_path / "cli", "-q")
-    for name in CONTROLLERS:
+    for name in RUN_CONTROLLERS:
         run = rovsmc.simulate(scenario, name)
         assert run.status == "ok"
         assert thruster_columns(run.columns) == [f"u{i + 1}" for i in range(config.thrusters)]
@@ -306,7 +313,7 @@ def test_python_study(config, tmp_path):
     study = study_file(config, tmp_path)
     cli("study", study, "--threads", 2, "--out", tmp_path / "cli", "--no-plots", "-q")
     result = rovsmc.study(str(study), threads=2)
-    assert len(result) == 2 * len(CONTROLLERS)
+    assert len(result) == 2 * len(RUN_CONTROLLERS)
     lengths = {len(column) for column in result.runs.values()}
     assert lengths == {len(result)}
     result.to_csv(tmp_path / "py_runs.csv")
@@ -319,7 +326,7 @@ def test_python_study_mixed_vehicles(config, tmp_path):
     study = mixed_study_file(config, tmp_path)
     cli("study", study, "--threads", 2, "--out", tmp_path / "cli", "--no-plots", "-q")
     result = rovsmc.study(str(study), threads=2)
-    assert len(result) == len(VEHICLES) * len(CONTROLLERS)
+    assert len(result) == len(VEHICLES) * len(RUN_CONTROLLERS)
     result.to_csv(tmp_path / "py_runs.csv")
     assert (tmp_path / "py_runs.csv").read_bytes() == (tmp_path / "cli" / "runs.csv").read_bytes()
 
@@ -328,6 +335,9 @@ def test_python_study_mixed_vehicles(config, tmp_path):
 def test_python_controller(config, tmp_path):
     rovsmc = rovsmc_module()
     scenario = rovsmc.load_scenario(str(write_scenario(config, tmp_path)))
+    for name in COMPOSITIONS:  # the kernel runs the paper's composition only
+        with pytest.raises(rovsmc.ScenarioError, match="law.type"):
+            rovsmc.Controller(scenario, name)
     for name in CONTROLLERS:
         controller = rovsmc.Controller(scenario, name)
         # A sampled controller runs at its rate_hz; a continuous one at the kernel's default
