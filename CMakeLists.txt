@@ -71,6 +71,7 @@ add_library(rovsmc
   src/observer.cpp
   src/output_file.cpp
   src/plant.cpp
+  src/plugin_controller.cpp
   src/presets.cpp
   src/random.cpp
   src/sampled_controller.cpp
@@ -147,7 +148,8 @@ target_include_directories(rovsmc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rovsmc PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+  ${CMAKE_DL_LIBS})  # dlopen: controller plugins (plugin_controller.hpp)
 set_target_properties(rovsmc PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME rovsmc)
 
 # Warnings and tuning for this project's own targets only (never global flags).
@@ -259,6 +261,27 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rovsmcConfig.cmake
 if(ROVSMC_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# ---------------------------------------------------------------------------------------------
+# A controller plugin (rovsmc/rovsmc_plugin.h, docs/plugins.md) from one C99 source: a MODULE
+# library for dlopen that needs only the header, not the library. No FP contraction (the same
+# bits on every CPU, as the library) and the library's sanitizers, so a test that runs the
+# plugin checks its code too.
+function(rovsmc_add_plugin target source)
+  add_library(${target} MODULE ${source})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  set_target_properties(${target} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+    C_VISIBILITY_PRESET hidden)
+  target_compile_options(${target} PRIVATE
+    $<$<C_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wconversion -ffp-contract=off>
+    $<$<BOOL:${ROVSMC_WARNINGS_AS_ERRORS}>:-Werror>)
+  target_link_libraries(${target} PRIVATE m)
+  if(ROVSMC_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${ROVSMC_SANITIZE}
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=${ROVSMC_SANITIZE})
+  endif()
+endfunction()
 
 # ---------------------------------------------------------------------------------------------
 if(ROVSMC_BUILD_TESTS)

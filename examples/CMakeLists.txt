@@ -13,6 +13,10 @@ target_compile_options(rovsmc_c_controller PRIVATE
 add_executable(rovsmc_vehicle_loop vehicle_loop.cpp)
 target_link_libraries(rovsmc_vehicle_loop PRIVATE rovsmc::rovsmc rovsmc_build_options)
 
+# A controller plugin (docs/plugins.md): PD with gravity compensation, loaded with dlopen
+# (tests/test_plugin_controller.cpp runs it).
+rovsmc_add_plugin(rovsmc_pd_plugin plugin/pd_plugin.c)
+
 if(ROVSMC_BUILD_TESTS)
   add_test(NAME example_c_controller COMMAND rovsmc_c_controller)
   add_test(NAME example_vehicle_loop COMMAND rovsmc_vehicle_loop 15)

@@ -36,6 +36,7 @@ add_executable(rovsmc_unit_tests
   test_simulation.cpp
   test_plant.cpp
   test_fuzz_inputs.cpp
+  test_plugin_controller.cpp
 )
 target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options
   # yaml-cpp: test_scenario.cpp compares scenarios/paper.yaml with the field lists
@@ -51,6 +52,22 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 target_compile_definitions(rovsmc_unit_tests PRIVATE
   ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# test_plugin_controller.cpp loads the example plugin and three broken ones by path.
+if(NOT ROVSMC_BUILD_EXAMPLES)  # examples/CMakeLists.txt builds it otherwise
+  rovsmc_add_plugin(rovsmc_pd_plugin ${PROJECT_SOURCE_DIR}/examples/plugin/pd_plugin.c)
+endif()
+rovsmc_add_plugin(rovsmc_test_plugin_missing_update plugins/broken_plugin.c)
+target_compile_definitions(rovsmc_test_plugin_missing_update PRIVATE ROVSMC_BROKEN_MISSING_UPDATE)
+rovsmc_add_plugin(rovsmc_test_plugin_wrong_abi plugins/broken_plugin.c)
+target_compile_definitions(rovsmc_test_plugin_wrong_abi PRIVATE ROVSMC_BROKEN_WRONG_ABI)
+rovsmc_add_plugin(rovsmc_test_plugin_faulty plugins/faulty_plugin.c)
+add_dependencies(rovsmc_unit_tests rovsmc_pd_plugin rovsmc_test_plugin_missing_update
+  rovsmc_test_plugin_wrong_abi rovsmc_test_plugin_faulty)
+target_compile_definitions(rovsmc_unit_tests PRIVATE
+  ROVSMC_PD_PLUGIN="$<TARGET_FILE:rovsmc_pd_plugin>"
+  ROVSMC_MISSING_UPDATE_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_missing_update>"
+  ROVSMC_WRONG_ABI_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_wrong_abi>"
+  ROVSMC_FAULTY_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_faulty>")
 gtest_discover_tests(rovsmc_unit_tests DISCOVERY_TIMEOUT 60)
 
 # What the boundary layer does to ANTSMC's effort, on full 50-s runs (the fact behind the
