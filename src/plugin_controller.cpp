@@ -7,6 +7,7 @@
 #include <system_error>
 #include <utility>
 
+#include "number_text.hpp"
 #include "rovsmc/vehicle.hpp"
 
 namespace rovsmc {
@@ -99,7 +100,8 @@ PluginController PluginController::load(const std::filesystem::path& library,
   std::filesystem::path path = std::filesystem::absolute(library, error);
   if (error) fail(library, "cannot make the path absolute: " + error.message());
   if (!std::isfinite(period) || period <= 0.0) {
-    fail(path, "the control period " + std::to_string(period) + " s is not positive and finite");
+    fail(path,
+         "the control period " + detail::shortest_text(period) + " s is not positive and finite");
   }
   if (vehicle.thruster_count < 1 || vehicle.thruster_count > ROVSMC_PLUGIN_MAX_THRUSTERS) {
     fail(path, "the vehicle's thruster count " + std::to_string(vehicle.thruster_count) +

@@ -251,6 +251,12 @@ TEST(PluginController, MissingFileIsNamed) {
   EXPECT_TRUE(contains(message, "plugin " + fs::absolute(missing).string() + ": no such file"));
 }
 
+TEST(PluginController, DirectoryIsRefused) {
+  const fs::path dir = kPd.parent_path();
+  EXPECT_TRUE(
+      contains(load_error(dir, {}), "plugin " + dir.string() + ": is a directory, not a shared"));
+}
+
 TEST(PluginController, RelativePathIsLoadedAsThatFileNotSearchedFor) {
   // A bare name (no slash) is the file in the current directory, never a library that
   // dlopen's search path happens to have under that name (libm.so.6 exists on the system).
@@ -281,12 +287,18 @@ TEST(PluginController, CreateFailureCarriesThePluginsMessage) {
 }
 
 TEST(PluginController, BadHostArgumentsAreRefused) {
-  EXPECT_TRUE(contains(load_error(kPd, {}, 0.0), "control period"));
+  EXPECT_TRUE(
+      contains(load_error(kPd, {}, 0.0), "the control period 0 s is not positive and finite"));
   EXPECT_TRUE(contains(load_error(kPd, {}, std::nan("")), "not positive and finite"));
   EXPECT_TRUE(contains(load_error(kPd, {{"kp", {}}}), "parameter kp has no value"));
   rovsmc_plugin_vehicle vehicle = polaris();
   vehicle.thruster_count = 13;
-  EXPECT_THROW(PluginController::load(kPd, {}, vehicle, kPeriod), PluginError);
+  try {
+    PluginController::load(kPd, {}, vehicle, kPeriod);
+    ADD_FAILURE() << "13 thrusters accepted";
+  } catch (const PluginError& e) {
+    EXPECT_TRUE(contains(e.what(), "the vehicle's thruster count 13 is not in 1..12"));
+  }
 }
 
 // --- faults of an update ------------------------------------------------------------------------

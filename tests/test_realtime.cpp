@@ -21,6 +21,7 @@
 #include "rovsmc/kalman_estimator.hpp"
 #include "rovsmc/levant_differentiator.hpp"
 #include "rovsmc/plant.hpp"
+#include "rovsmc/plugin_controller.hpp"
 #include "rovsmc/rk4.hpp"
 #include "rovsmc/rovsmc_c.h"
 #include "rovsmc/sampled_controller.hpp"
@@ -405,6 +406,33 @@ TEST(RealTime, WlsAllocationInTheLoopAndTheKernelDoesNotAllocate) {
   EXPECT_TRUE(sampled_result.ok);
   EXPECT_GT(result.metrics.saturation_fraction, 0.1);
   EXPECT_GT(iterations, 300);  // the active set did work
+}
+
+TEST(RealTime, PluginUpdateDoesNotAllocate) {
+  // The loader's side of an update (the plugin's own code is C: its mallocs are not counted):
+  // the PD example, and a plugin whose updates fail with a message and then give NaN.
+  const rovsmc_plugin_vehicle vehicle = plugin_vehicle(VehicleModel{}, 5);
+  PluginController pd = PluginController::load(ROVSMC_PD_PLUGIN, {}, vehicle, 0.01);
+  PluginController failing =
+      PluginController::load(ROVSMC_FAULTY_PLUGIN, {{"fail_after", {50.0}}}, vehicle, 0.01);
+  PluginController nan =
+      PluginController::load(ROVSMC_FAULTY_PLUGIN, {{"nan_after", {50.0}}}, vehicle, 0.01);
+  const SignalSample reference{Vec4(1.0, 2.0, 3.0, 0.5), Vec4::Zero(), Vec4::Zero()};
+  double sum = 0.0;
+  int faults = 0;
+  AllocationCounter counter;
+  for (int k = 0; k < 100; ++k) {
+    const Vec4 eta = Vec4::Constant(0.01 * k);
+    for (PluginController* plugin : {&pd, &failing, &nan}) {
+      const PluginResult r = plugin->update(0.01 * k, eta, reference);
+      sum += r.tau.sum();
+      faults += r.ok ? 0 : 1;
+    }
+  }
+  pd.reset();
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(faults, 100);  // 50 failed and 50 NaN updates
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 }  // namespace
