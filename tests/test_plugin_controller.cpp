@@ -151,6 +151,22 @@ TEST(PluginController, ResetRestartsTheRateEstimate) {
   EXPECT_NE(continued, first.front());
 }
 
+TEST(PluginController, InstancesOfOneLibraryDoNotShareState) {
+  // Two PD instances of the one library (dlopen shares its globals), updated in turn with
+  // different measurements, give what each gives alone.
+  PluginController alone = PluginController::load(kPd, {}, polaris(), kPeriod);
+  std::vector<Vec4> expected;
+  for (const Sample& s : samples()) expected.push_back(alone.update(s.t, s.eta, s.r).tau);
+  PluginController a = PluginController::load(kPd, {}, polaris(), kPeriod);
+  PluginController b = PluginController::load(kPd, {}, polaris(), kPeriod);
+  std::size_t k = 0;
+  for (const Sample& s : samples()) {
+    b.update(s.t, -s.eta, s.r);
+    EXPECT_EQ(a.update(s.t, s.eta, s.r).tau, expected[k]) << k;
+    ++k;
+  }
+}
+
 // The loop closed on the vehicle model (M nu_dot + C nu + D nu + g = tau, eta_dot = J nu), the
 // plugin at 100 Hz, the plant by Euler at 1 kHz with tau held: from an offset start to a fixed
 // set-point. With the nominal model's g (= the plant's) the buoyant vehicle is held at depth with

@@ -27,8 +27,8 @@
  *
  * Frames, units and signs (those of rovsmc, docs/model.md):
  *  - earth-fixed NED: x north, y east, z down [m]; psi the heading about z, from north towards
- *    east [rad]. eta = (x, y, z, psi). The host does not wrap psi: it may leave [-pi, pi]
- *    (a vehicle turning twice has psi near 4 pi); wrap differences of headings yourself.
+ *    east [rad]. eta = (x, y, z, psi). psi is not necessarily within [-pi, pi] (a vehicle
+ *    that turned twice may be at psi near 4 pi): wrap differences of headings yourself.
  *  - body-fixed: X forward, Y starboard, Z down; tau = (X, Y, Z [N], N [N m]), the force and
  *    the moment about Z the thrusters are to produce, in the body frame at heading psi.
  *    J(psi) maps body velocities to earth rates: eta_dot = J(psi) nu, with J's upper-left
