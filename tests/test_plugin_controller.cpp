@@ -146,7 +146,8 @@ TEST(PluginController, ResetRestartsTheRateEstimate) {
     ++k;
   }
   // Without the reset the third sequence would start from the last sample's rate estimate.
-  const Sample& s0 = samples().front();
+  const std::vector<Sample> all = samples();
+  const Sample& s0 = all.front();
   const Vec4 continued = pd.update(s0.t, s0.eta, s0.r).tau;
   EXPECT_NE(continued, first.front());
 }
