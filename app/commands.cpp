@@ -27,7 +27,8 @@ namespace fs = std::filesystem;
 
 // The scenario of `source`; its sanity warnings are printed on stderr (the run goes on).
 Scenario load(const ScenarioSource& source) {
-  const WorkLimits limits = source.force ? WorkLimits::none() : WorkLimits{};
+  WorkLimits limits = source.force ? WorkLimits::none() : WorkLimits{};
+  limits.allowed_plugins = source.allowed_plugins;
   Scenario s = source.file.empty() ? default_scenario_with(source.overrides, limits)
                                    : load_scenario(source.file, source.overrides, limits);
   for (const ScenarioWarning& w : s.warnings) warning(w.text());

@@ -18,6 +18,7 @@ struct ScenarioSource {
   std::string file;
   std::vector<std::string> overrides;
   bool force = false;  ///< lift the work limits (steps, CSV size) of WorkLimits
+  std::vector<std::string> allowed_plugins;  ///< --allow-plugin PATH (WorkLimits)
 };
 
 struct RunOptions {

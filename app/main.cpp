@@ -20,6 +20,14 @@ void add_force_option(CLI::App& command, rovsmc::cli::ScenarioSource& source) {
                    "controller)");
 }
 
+// --allow-plugin PATH: the plugin libraries a scenario may load (docs/plugins.md).
+void add_plugin_option(CLI::App& command, std::vector<std::string>& allowed) {
+  command.add_option("--allow-plugin", allowed,
+                     "Allow the scenario's controllers.NAME.plugin library at PATH to be loaded "
+                     "(repeatable): loading a plugin runs its code, so a file never loads one "
+                     "by itself (docs/plugins.md)");
+}
+
 void add_scenario_options(CLI::App& command, rovsmc::cli::ScenarioSource& source) {
   command.add_option("--scenario", source.file,
                      "Scenario YAML file (default: the paper's Section IV, built in)");
@@ -33,6 +41,7 @@ void add_scenario_options(CLI::App& command, rovsmc::cli::ScenarioSource& source
                      "in: " +
                          vehicles + "), --set thrusters.layout.NAME.max_forward=2");
   add_force_option(command, source);
+  add_plugin_option(command, source.allowed_plugins);
 }
 
 // `rovsmc fly`: CLI11 would only say that a subcommand is required. Name the word, suggest the
@@ -194,6 +203,7 @@ void add_scenario_commands(CLI::App& app, Commands& c) {
   c.check_cmd->add_option("FILE", c.check.file, "Scenario YAML file")->required();
   c.check_cmd->add_option("--set", c.check.overrides, "Override one scenario key (repeatable)");
   add_force_option(*c.check_cmd, c.check);
+  add_plugin_option(*c.check_cmd, c.check.allowed_plugins);
 
   c.vehicle_cmd = app.add_subcommand(
       "vehicle",
@@ -221,6 +231,7 @@ void add_study_commands(CLI::App& app, Commands& c) {
                    "`rovsmc study merge`, I/N");
   study.add_flag("--no-plots", c.study.no_plots, "Do not draw DIR/figures");
   study.add_flag("--quiet,-q", c.study.quiet, "Print nothing on success, no progress bar");
+  add_plugin_option(study, c.study.allowed_plugins);
   study.require_subcommand(0, 1);
   c.merge_cmd = study.add_subcommand(
       "merge", "Merge the shards of `rovsmc study --shard I/N` into one study's outputs");
@@ -230,6 +241,7 @@ void add_study_commands(CLI::App& app, Commands& c) {
                           "[DIR_OUT] SHARD_DIR...: the shard output directories");
   c.merge_cmd->add_flag("--no-plots", c.merge.no_plots, "Do not draw DIR/figures");
   c.merge_cmd->add_flag("--quiet,-q", c.merge.quiet, "Print nothing on success");
+  add_plugin_option(*c.merge_cmd, c.merge.allowed_plugins);
 }
 
 void add_tune_command(CLI::App& app, Commands& c) {
@@ -251,6 +263,7 @@ void add_tune_command(CLI::App& app, Commands& c) {
                 "Print every tuning file key with its default and allowed values as Markdown "
                 "(docs/tuning.md)");
   tune.add_flag("--quiet,-q", c.tune.quiet, "Print nothing on success, no progress bar");
+  add_plugin_option(tune, c.tune.allowed_plugins);
 }
 
 int dispatch(const Commands& c) {

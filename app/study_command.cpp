@@ -167,7 +167,9 @@ struct Invocation {
 };
 Invocation load(const StudyOptions& options) {
   Invocation run;
-  run.study = load_study(options.file);
+  WorkLimits limits;
+  limits.allowed_plugins = options.allowed_plugins;
+  run.study = load_study(options.file, limits);
   if (options.samples != StudyOptions::kSamplesOfTheFile) {
     if (!kStudySamples.accepts(static_cast<double>(options.samples))) {
       throw StudyError("--samples " + std::to_string(options.samples) +
@@ -370,6 +372,7 @@ namespace {
 
 // The shards given to `study merge`: the study (rebuilt from the first manifest) and every run.
 struct Merge {
+  WorkLimits limits;  // the command line's (its allowed plugins)
   Study study;
   std::optional<ShardInfo> first;
   std::set<int> seen;
@@ -387,7 +390,7 @@ void read_shard(const std::string& dir, Merge& merge) {
   const ShardInfo info = parse_shard_manifest(text, manifest_path);
   if (!merge.first) {
     merge.first = info;
-    merge.study = parse_study(info.text, info.source, info.directory);
+    merge.study = parse_study(info.text, info.source, info.directory, merge.limits);
     merge.study.samples = info.samples;
   } else if (info.text != merge.first->text || info.source != merge.first->source ||
              info.shards != merge.first->shards || info.samples != merge.first->samples) {
@@ -451,6 +454,7 @@ int study_merge_command(const StudyMergeOptions& options) {
     shard_dirs.erase(shard_dirs.begin());
   }
   Merge merge;
+  merge.limits.allowed_plugins = options.allowed_plugins;
   try {
     if (out_dir.empty()) {
       throw StudyError("study merge: no output directory; give --out DIR (or DIR_OUT first)");

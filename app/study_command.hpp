@@ -17,6 +17,7 @@ struct StudyOptions {
   std::string shard;  ///< "I/N", empty for all samples
   bool quiet = false;
   bool no_plots = false;
+  std::vector<std::string> allowed_plugins;  ///< --allow-plugin PATH (WorkLimits)
 };
 
 struct StudyMergeOptions {
@@ -24,6 +25,7 @@ struct StudyMergeOptions {
   std::vector<std::string> shard_dirs;  ///< the positionals
   bool quiet = false;
   bool no_plots = false;
+  std::vector<std::string> allowed_plugins;  ///< --allow-plugin PATH (WorkLimits)
 };
 
 /// Exit status: 0 done (diverged or failed samples are results, not errors), 1 output error,

@@ -64,7 +64,9 @@ int tune_command(const TuneCommandOptions& options) {
       throw TuningError("--max-evaluations " + std::to_string(options.max_evaluations) +
                         ": out of range; allowed: " + std::string(max_evaluations_key().allowed));
     }
-    tuning = load_tuning(options.file);
+    WorkLimits limits;
+    limits.allowed_plugins = options.allowed_plugins;
+    tuning = load_tuning(options.file, limits);
   } catch (const TuningError& e) {
     error(e.what());
     return kExitBadInput;

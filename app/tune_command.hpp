@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace rovsmc::cli {
 
@@ -17,6 +18,7 @@ struct TuneCommandOptions {
   bool quiet = false;
   bool no_plots = false;
   bool keys = false;  ///< print the tuning file's keys (docs/tuning.md) instead
+  std::vector<std::string> allowed_plugins;  ///< --allow-plugin PATH (WorkLimits)
 };
 
 /// Exit status: 0 done, 1 output error, 2 bad input, 130/143 interrupted (the best so far in

@@ -12,6 +12,7 @@ const char* state_name(int i) {
       "filter.z",   "filter.psi", "gamma2.x",  "gamma2.y",  "gamma2.z",  "gamma2.psi",
       "K.x",        "K.y",        "K.z",       "K.psi"};
   static_assert(kMaxThrusters == 12 && kStateSize == 40, "name the new components");
+  if (i == kStateSize) return "controller output";  // kControllerOutputFault (simulation.hpp)
   return (i >= 0 && i < kStateSize) ? kNames[i] : "?";
 }
 

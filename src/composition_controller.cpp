@@ -82,6 +82,10 @@ const CompositionOutput& CompositionController::update(const CompositionInputs& 
 
   // The law's tau.
   Vec4 tau;
+  if (p.law_type == LawType::plugin) {
+    plugin_update(in);
+    return out_;
+  }
   if (p.law_type == LawType::pid) {
     ArduSubPidInputs pid_in;
     pid_in.measured_eta = y.eta;
@@ -105,6 +109,32 @@ const CompositionOutput& CompositionController::update(const CompositionInputs& 
   out_.tau = tau;
   controller_.allocate(tau, out_);
   return out_;
+}
+
+void CompositionController::plugin_update(const CompositionInputs& in) noexcept {
+  const Thrusters& thrusters = controller_.thrusters();
+  out_.sliding_variable.setZero();
+  out_.tau_replaced = false;
+  out_.allocation_iterations = 0;
+  out_.allocation_converged = true;
+  PluginResult r;
+  if (plugin_ != nullptr) {
+    r = plugin_->update(in.t, in.measured.eta, in.reference);
+  } else {
+    r.ok = false;
+    r.fault = PluginFault::update_failed;
+  }
+  out_.plugin_fault = r.fault;
+  if (!r.ok) {
+    out_.tau.setZero();
+    out_.command.setZero();
+  } else if (r.thrust_count > 0) {
+    out_.command = thrusters.clamp(r.thrust);  // its commands, within the limits
+    out_.tau = thrusters.body_force(out_.command);
+  } else {
+    out_.tau = r.tau;
+    controller_.allocate(r.tau, out_);
+  }
 }
 
 UpdateClock::UpdateClock(double period, double step) : ratio_(period / step) {

@@ -485,8 +485,19 @@ void fields(A& a, C& c) {
     s.choice(kLawType, c.law_type);
     variant(s, kLawType, c.law_type, LawType::tsm, [&](auto& v) { fields(v, c.law); });
     variant(s, kLawType, c.law_type, LawType::pid, [&](auto& v) { fields(v, c.pid); });
+    // plugin: no key here; the library and its parameters are the controller's (below).
   });
 }
+
+// A plugin law's library and parameters (law.type plugin; docs/plugins.md): keys of the
+// controller itself, as the open loop's are.
+inline constexpr Field kPluginLibrary{
+    name_of(kLawTypes, LawType::plugin), "", kAnyFinite,  // the key is the law it selects
+    "law.type plugin: the shared library (relative to the scenario's directory); loaded only "
+    "when the command line allows it (--allow-plugin PATH)"};
+inline constexpr Field kPluginParameters{
+    "parameters", "", kAnyFinite,
+    "plugin: a map NAME: number or list of numbers, passed to its create"};
 
 // A scenario's controller runs continuously unless it has rate_hz; substeps 0 is "period /
 // simulation.step" (ControllerSampling::resolved_substeps).

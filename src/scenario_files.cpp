@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "rovsmc/plugin_controller.hpp"
 #include "rovsmc/scenario.hpp"
 #include "scenario_fields.hpp"
 #include "scenario_files.hpp"
@@ -264,6 +265,43 @@ void splice_vehicles(Tree& root, std::string_view source, const std::string& dir
   }
 }
 
+// Each plugin law's library made absolute (a file's path relative to `directory`, an
+// override's to the working directory) and checked against the command line's allowed plugins.
+void resolve_plugins(ResolvedScenario& r, const std::string& directory, const WorkLimits& limits) {
+  for (NamedController& c : r.scenario.controllers) {
+    if (c.parameters.law_type != LawType::plugin) continue;
+    const std::string key = "controllers." + c.name + "." + std::string(kPluginLibrary.key);
+    const auto at = r.origins.find(key);
+    const Origin origin = at != r.origins.end() ? at->second : Origin{};
+    fs::path library(c.parameters.plugin.library);
+    if (library.is_relative() && origin.kind == Origin::Kind::kFile && !directory.empty()) {
+      library = fs::path(directory) / library;
+    }
+    std::error_code error;
+    const fs::path absolute = fs::absolute(library, error);
+    if (!error) library = absolute.lexically_normal();
+    c.parameters.plugin.library = library.string();
+    const std::vector<fs::path> allowed(limits.allowed_plugins.begin(),
+                                        limits.allowed_plugins.end());
+    const std::string where = location(origin, r.source) + ": " + key;
+    if (!plugin_allowed(library, allowed)) {
+      throw ScenarioError(plugin_refusal_message(where, library));
+    }
+    // Loaded once now (its symbols, ABI version and create with the parameters), so that a
+    // broken plugin is a bad input named here, not a failure in the middle of a study.
+    try {
+      const ClosedLoopParameters loop = r.scenario.loop_for(c);
+      const Thrusters thrusters(loop.thrusters);
+      (void)PluginController::load(
+          library, c.parameters.plugin.parameters,
+          plugin_vehicle(VehicleModel(nominal_parameters(loop)), thrusters.count()),
+          controller_period(loop, r.scenario.simulation.step));
+    } catch (const PluginError& e) {
+      throw ScenarioError(where + ": " + e.what());
+    }
+  }
+}
+
 // The tree with its vehicle files (relative to `directory`) and the overrides applied in order;
 // an override that names a vehicle (relative to the working directory) splices it in at once,
 // so that later overrides edit it.
@@ -278,6 +316,7 @@ ResolvedScenario resolve_tree(Tree root, std::string_view source, const std::str
   }
   ResolvedScenario r = read_resolved(root, source, limits);
   r.overrides = overrides;
+  resolve_plugins(r, directory, limits);
   return r;
 }
 

@@ -54,8 +54,8 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
   }
   NamedController c;
   c.name = key.name;
-  std::vector<std::string_view> keys{kPresetKey, kOpenLoopTau.key, kOpenLoopThrust.key,
-                                     kOpenLoopStart.key};
+  std::vector<std::string_view> keys{kPresetKey,         kOpenLoopTau.key,   kOpenLoopThrust.key,
+                                     kOpenLoopStart.key, kPluginLibrary.key, kPluginParameters.key};
   for (std::string_view k : keys_of([&](auto& a) { fields(a, c.parameters); })) keys.push_back(k);
   for (std::string_view k : keys_of([&](auto& a) { fields(a, c.sampling); })) keys.push_back(k);
   check_keys(node, path, keys);
@@ -67,6 +67,9 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
     base = preset(name_in(*p, join(path, kPresetKey), kPresetKey, "a preset", kPresets));
   } else {
     base = preset(key.name);
+    // A plugin is the whole law: its estimator keys (the observer that runs beside it for the
+    // report) default to ntsmc's.
+    if (!base && node.find(kPluginLibrary.key) != nullptr) base = preset(PresetId::ntsmc);
   }
   const MissingKey no_default = [&](const std::string& missing) {
     fail(key.origin, path,
@@ -92,7 +95,65 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
   FieldReader sampling(*this, node, path, "", nullptr);
   fields(sampling, c.sampling);
   read_open_loop(node, path, c.parameters.open_loop);
+  read_plugin(node, path, c.parameters);
   return c;
+}
+
+// A plugin law: `plugin: LIBRARY` (law.type plugin, given or implied) and its `parameters`, a
+// map of names to a number or a list of numbers. The path is made absolute and checked against
+// the command line's allowed plugins later (scenario_files.cpp, resolve_plugins).
+void Reader::read_plugin(const Tree& node, const std::string& path, ControllerParameters& c) {
+  const Tree* library = node.find(kPluginLibrary.key);
+  const Tree* parameters = node.find(kPluginParameters.key);
+  const Tree* law = node.find("law");
+  const Tree* type = law != nullptr && law->kind == Tree::Kind::kMap ? law->find("type") : nullptr;
+  const std::string library_path = join(path, kPluginLibrary.key);
+  if (library == nullptr) {
+    if (c.law_type == LawType::plugin) {
+      fail(type != nullptr ? type->origin : node.origin, library_path,
+           "law.type plugin names no library",
+           "plugin: PATH/TO/LIBRARY.so with law.type plugin (docs/plugins.md)");
+    }
+    if (parameters != nullptr) {
+      fail(parameters->origin, join(path, kPluginParameters.key),
+           "parameters are a plugin's, and no plugin is given", "plugin: PATH with parameters");
+    }
+    return;
+  }
+  if (type != nullptr && c.law_type != LawType::plugin) {
+    fail(type->origin, join(path, "law.type"),
+         std::string("a plugin is given, and law.type is ") + name(c.law_type),
+         "law.type plugin (or no law.type) with plugin");
+  }
+  c.law_type = LawType::plugin;
+  c.plugin.library = text(*library, library_path, "a path to a shared library");
+  if (c.plugin.library.empty()) {
+    fail(library->origin, library_path, "an empty path", "a path to a shared library");
+  }
+  origins[library_path] = library->origin;
+  c.plugin.parameters.clear();
+  if (parameters == nullptr) return;
+  const std::string p = join(path, kPluginParameters.key);
+  if (parameters->kind != Tree::Kind::kMap) {
+    fail(parameters->origin, p,
+         "expected a map NAME: number or list, found " + describe(*parameters));
+  }
+  for (std::size_t i = 0; i < parameters->keys.size(); ++i) {
+    const Key& k = parameters->keys[i];
+    const Tree& v = parameters->children[i];
+    const std::string at = join(p, k.name);
+    PluginParameter out{k.name, {}};
+    if (v.kind == Tree::Kind::kScalar) {
+      out.values.push_back(number(v, at, kAnyFinite));
+    } else if (v.kind == Tree::Kind::kList && !v.children.empty()) {
+      for (std::size_t j = 0; j < v.children.size(); ++j) {
+        out.values.push_back(number(v.children[j], at + "[" + std::to_string(j) + "]", kAnyFinite));
+      }
+    } else {
+      fail(v.origin, at, "expected a number or a non-empty list of numbers, found " + describe(v));
+    }
+    c.plugin.parameters.push_back(std::move(out));
+  }
 }
 
 // The open-loop keys: tau (per DOF) or thrust (a list, its length checked against the

@@ -115,6 +115,7 @@ class FieldWriter {
       out_ << c.name << YAML::Value << YAML::BeginMap;
       open_loop(c.parameters.open_loop);
       fields(*this, c.parameters);
+      plugin(c.parameters);
       if (c.sampling.sampled() && !c.parameters.paper_composition()) {
         number(kSamplingRate, c.sampling.rate_hz);  // another composition: no kernel sub-steps
       } else if (c.sampling.sampled()) {            // continuous controllers have no rate_hz key
@@ -123,6 +124,25 @@ class FieldWriter {
         fields(*this, resolved);
       }
       out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndMap;
+  }
+
+  // A plugin law's library and parameters (other controllers: nothing).
+  void plugin(const ControllerParameters& c) {
+    if (c.law_type != LawType::plugin) return;
+    key(kPluginLibrary.key) << YAML::DoubleQuoted << c.plugin.library;
+    if (c.plugin.parameters.empty()) return;
+    key(kPluginParameters.key) << YAML::BeginMap;
+    for (const PluginParameter& p : c.plugin.parameters) {
+      out_ << YAML::Key << p.name << YAML::Value;
+      if (p.values.size() == 1) {
+        out_ << number_text(p.values[0]);
+        continue;
+      }
+      out_ << YAML::Flow << YAML::BeginSeq;
+      for (double v : p.values) out_ << number_text(v);
+      out_ << YAML::EndSeq;
     }
     out_ << YAML::EndMap;
   }
@@ -233,6 +253,8 @@ class KeyTable {
     open_loop.row(kOpenLoopTau, "0", range(kOpenLoopTau));
     open_loop.row(kOpenLoopThrust, "", "N numbers (instead of tau)");
     open_loop.row(kOpenLoopStart, number_text(none.start_time), range(kOpenLoopStart));
+    open_loop.row(kPluginLibrary, "", "a path (absolute, or relative to the scenario's directory)");
+    open_loop.row(kPluginParameters, "", "a map of names to a number or a list of numbers");
     KeyTable sub(out_, prefix, true);
     fields(sub, list.front().parameters);
     KeyTable sampling(out_, prefix, false);

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "rovsmc/output_file.hpp"
+#include "rovsmc/plugin_controller.hpp"
 #include "rovsmc/rk4.hpp"
 #include "rovsmc/sampled_controller.hpp"
 #include "rovsmc/sensor.hpp"
@@ -13,6 +14,10 @@
 namespace rovsmc {
 
 std::string describe(const NumericalFault& fault, double divergence_limit) {
+  if (fault.state_index == kControllerOutputFault) {
+    return "at t = " + format_double(fault.time) + " s: the plugin's output was refused: " +
+           plugin_fault_text(static_cast<PluginFault>(static_cast<int>(fault.value)));
+  }
   return "at t = " + format_double(fault.time) + " s: " + state_name(fault.state_index) + " = " +
          format_double(fault.value) +
          " (non-finite or beyond simulation.divergence_limit = " + format_double(divergence_limit) +

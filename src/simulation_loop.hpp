@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <utility>
 
 #include "rovsmc/closed_loop.hpp"
@@ -225,8 +226,27 @@ class CompositionPolicy {
                     static_cast<double>(clock_.steps_hi()) * step),
         sliding_mode_(loop.parameters().controller.estimator == EstimatorType::sliding_mode),
         tsm_(loop.parameters().controller.law_type == LawType::tsm) {
+    const ControllerParameters& p = loop.parameters().controller;
+    if (p.law_type == LawType::plugin) {
+      // Loaded (dlopen, create) once per run. The scenario's reader has loaded it once already
+      // (a broken plugin is a bad input there); one that fails now (the file replaced since)
+      // leaves no library: its first update is the fault update_failed.
+      try {
+        plugin_.emplace(
+            PluginController::load(p.plugin.library, p.plugin.parameters,
+                                   plugin_vehicle(loop.nominal_model(), loop.thrusters().count()),
+                                   controller_period(loop.parameters(), step)));
+        controller_.set_plugin(&*plugin_);
+      } catch (const PluginError&) {
+        plugin_.reset();
+      }
+    }
     controller_.reset(initial.eta_hat, initial.nu_hat);
   }
+  // A plugin's fault at the last update: the run's numerical fault (its state_index
+  // kControllerOutputFault, its value the PluginFault), set when failed().
+  bool failed() const { return fault_.state_index >= 0; }
+  const NumericalFault& fault() const { return fault_; }
   Configuration body() const {
     Configuration c = loop_.configuration();
     c.compiled = false;
@@ -238,6 +258,7 @@ class CompositionPolicy {
     TimeSignals signals;
     loop_.time_signals(t, signals);
     CompositionInputs in;
+    in.t = t;
     in.dt = static_cast<double>(k - last_update_) * h_;
     if (last_update_ < 0) in.dt = static_cast<double>(clock_.steps_lo()) * h_;
     last_update_ = k;
@@ -253,6 +274,9 @@ class CompositionPolicy {
     loop_.plant_derivative(signals, x, held_.command, dx);
     in.acceleration_z = dx.nu()[2];
     const CompositionOutput& r = controller_.update(in);
+    if (r.plugin_fault != PluginFault::none) [[unlikely]] {
+      fault_ = {t, kControllerOutputFault, static_cast<double>(r.plugin_fault)};
+    }
     if (!sliding_mode_) {
       x.eta_hat() = r.eta_hat;
       x.nu_hat() = r.nu_hat;
@@ -289,6 +313,8 @@ class CompositionPolicy {
   bool tsm_;
   std::int64_t last_update_ = -1;
   ClosedLoopOutputs held_;
+  std::optional<PluginController> plugin_;
+  NumericalFault fault_;
 };
 
 template <class Controller>
@@ -329,6 +355,16 @@ SimulationResult simulation_loop(const ClosedLoop& loop, Measurement& measuremen
     ClosedLoopState& x = *x_k;
     measurement.step(k, x);
     controller.sample(k, t, x);
+    if constexpr (requires { controller.failed(); }) {
+      if (controller.failed()) [[unlikely]] {  // a plugin's output refused
+        result.ok = false;
+        result.fault = controller.fault();
+        result.final_state = x;
+        result.final_time = t;
+        result.metrics = metrics.finish(x, t);
+        return result;
+      }
+    }
     stage_signals.advance_to(k);
     stage = 0;
     rk4_step(rhs, t, h, x, *x_next, k1, k2, k3, k4, scratch);

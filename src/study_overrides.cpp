@@ -60,8 +60,9 @@ std::string detail::list_text(const std::vector<double>& values) {
 Scenario detail::resolve(const Study& study, const std::vector<std::string>& extra) {
   std::vector<std::string> overrides = study.set;
   overrides.insert(overrides.end(), extra.begin(), extra.end());
-  return study.base_file.empty() ? default_scenario_with(overrides)
-                                 : parse_scenario(study.base_text, study.base_file, overrides);
+  return study.base_file.empty()
+             ? default_scenario_with(overrides, study.limits)
+             : parse_scenario(study.base_text, study.base_file, overrides, study.limits);
 }
 
 // The doubles a value's text gives when it is plain numbers: "0.25" or "[1,2,3,4]" (digits,

@@ -92,8 +92,12 @@ constexpr std::array<std::string_view, kSpecThresholds.size()> kSpecKeys = [] {
 // Reads a study file's tree. Its messages are the scenario's: `FILE:LINE:COLUMN: KEY: ...`.
 class StudyReader : public NodeReader {
  public:
-  StudyReader(std::string_view source, std::string directory, std::string vary_path = "vary")
-      : NodeReader(source), directory_(std::move(directory)), vary_path_(std::move(vary_path)) {}
+  StudyReader(std::string_view source, std::string directory, std::string vary_path = "vary",
+              WorkLimits limits = {})
+      : NodeReader(source),
+        directory_(std::move(directory)),
+        vary_path_(std::move(vary_path)),
+        limits_(std::move(limits)) {}
 
   Study study(const Tree& root, const std::string& text);
   void read_base_and_set(const Tree& root, Study& study) const;
@@ -134,6 +138,7 @@ class StudyReader : public NodeReader {
 
   std::string directory_;
   std::string vary_path_;  // where the vary map is, for messages: "vary", "samples.vary"
+  WorkLimits limits_;      // Study::limits
 };
 
 Study StudyReader::study(const Tree& root, const std::string& text) {
@@ -143,6 +148,7 @@ Study StudyReader::study(const Tree& root, const std::string& text) {
   Study study;
   study.source = std::string(source());
   study.text = text;
+  study.limits = limits_;
   read_base_and_set(root, study);
   read_controllers(root, study);
 
@@ -202,7 +208,7 @@ void StudyReader::read_base_and_set(const Tree& root, Study& study) const {
   }
   try {
     auto resolved = std::make_shared<ResolvedScenario>(
-        resolve_scenario(study.base_text, study.base_file, study.set, WorkLimits{}));
+        resolve_scenario(study.base_text, study.base_file, study.set, study.limits));
     study.base = resolved->scenario;
     study.resolved = std::move(resolved);
   } catch (const ScenarioError& e) {
@@ -444,12 +450,12 @@ void StudyReader::read_spec(const Tree& sp, StudySpec& spec) const {
 }  // namespace
 
 Study parse_study(const std::string& text, const std::string& source_name,
-                  const std::string& directory) {
+                  const std::string& directory, const WorkLimits& limits) {
   try {
     const Tree root =
         load_tree(text, source_name, Origin::Kind::kFile,
                   {"a study file", "study keys (base, set, vary, ...)", "YAML syntax error"});
-    return StudyReader(source_name, directory).study(root, text);
+    return StudyReader(source_name, directory, "vary", limits).study(root, text);
   } catch (const ScenarioError& e) {
     throw StudyError(e.what());  // the tree's messages, about the study file
   }
@@ -465,10 +471,10 @@ void detail::read_vary(const Tree& node, std::string_view source, const std::str
   StudyReader(source, "", path).read_vary(node, study);
 }
 
-Study load_study(const std::string& path) {
+Study load_study(const std::string& path, const WorkLimits& limits) {
   const std::string text = read_text(path, "study");
   const std::string dir = fs::path(path).parent_path().string();
-  return parse_study(text, path, dir.empty() ? "." : dir);
+  return parse_study(text, path, dir.empty() ? "." : dir, limits);
 }
 
 }  // namespace rovsmc

@@ -158,9 +158,9 @@ struct Tuning {
 
 /// Parses a tuning file; a relative `base:` is relative to `directory`. Throws TuningError.
 Tuning parse_tuning(const std::string& text, const std::string& source_name,
-                    const std::string& directory);
+                    const std::string& directory, const WorkLimits& limits = {});
 /// Reads and parses the tuning file at `path`. Throws TuningError.
-Tuning load_tuning(const std::string& path);
+Tuning load_tuning(const std::string& path, const WorkLimits& limits = {});
 
 // ---------------------------------------------------------------------------------------------
 // Evaluations.

@@ -60,8 +60,8 @@ std::vector<std::string> metric_names() {
 
 class TuningReader : public NodeReader {
  public:
-  TuningReader(std::string_view source, std::string directory)
-      : NodeReader(source), directory_(std::move(directory)) {}
+  TuningReader(std::string_view source, std::string directory, WorkLimits limits)
+      : NodeReader(source), directory_(std::move(directory)), limits_(std::move(limits)) {}
 
   Tuning tuning(const Tree& root, const std::string& text);
 
@@ -108,6 +108,7 @@ class TuningReader : public NodeReader {
                    const std::vector<double>& numbers) const;
 
   std::string directory_;
+  WorkLimits limits_;  // the study's (Study::limits)
 };
 
 Tuning TuningReader::tuning(const Tree& root, const std::string& text) {
@@ -120,6 +121,7 @@ Tuning TuningReader::tuning(const Tree& root, const std::string& text) {
   t.text = text;
   t.study.source = t.source;
   t.study.text = text;
+  t.study.limits = limits_;
   read_base_and_set(root, source(), directory_, t.study);
   read_controller(root, t);
   t.study.samples = 1;
@@ -188,9 +190,9 @@ void TuningReader::check_value(const Tuning& t, const Origin& at, const std::str
     std::vector<std::string> overrides = t.study.set;
     overrides.push_back(key + "=" + value);
     if (t.study.base_file.empty()) {
-      (void)default_scenario_with(overrides);
+      (void)default_scenario_with(overrides, t.study.limits);
     } else {
-      (void)parse_scenario(t.study.base_text, t.study.base_file, overrides);
+      (void)parse_scenario(t.study.base_text, t.study.base_file, overrides, t.study.limits);
     }
   } catch (const ScenarioError& e) {
     fail(at, path, "the value " + value + " does not apply: " + e.what());
@@ -428,21 +430,21 @@ void TuningReader::read_optimizer(const Tree& node, Tuning& t) const {
 }  // namespace
 
 Tuning parse_tuning(const std::string& text, const std::string& source_name,
-                    const std::string& directory) {
+                    const std::string& directory, const WorkLimits& limits) {
   try {
     const Tree root = load_tree(
         text, source_name, Origin::Kind::kFile,
         {"a tuning file", "tuning keys (base, tune, objective, ...)", "YAML syntax error"});
-    return TuningReader(source_name, directory).tuning(root, text);
+    return TuningReader(source_name, directory, limits).tuning(root, text);
   } catch (const ScenarioError& e) {
     throw TuningError(e.what());
   }
 }
 
-Tuning load_tuning(const std::string& path) {
+Tuning load_tuning(const std::string& path, const WorkLimits& limits) {
   const std::string text = read_text(path);
   const std::string dir = fs::path(path).parent_path().string();
-  return parse_tuning(text, path, dir.empty() ? "." : dir);
+  return parse_tuning(text, path, dir.empty() ? "." : dir, limits);
 }
 
 }  // namespace rovsmc

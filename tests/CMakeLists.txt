@@ -81,7 +81,7 @@ set_tests_properties(boundary_layer_floor PROPERTIES LABELS claims)
 # The command-line contract: exit codes, messages, files.
 if(ROVSMC_BUILD_APPS)
   add_executable(rovsmc_cli_tests test_cli.cpp test_reliability_cli.cpp test_golden.cpp
-    test_vehicle_cli.cpp)
+    test_vehicle_cli.cpp test_plugin_cli.cpp)
   target_link_libraries(rovsmc_cli_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options
     nlohmann_json::nlohmann_json)
   # What the golden files' last bits depend on (tests/golden/BUILD): the compiler (family and
@@ -98,7 +98,12 @@ if(ROVSMC_BUILD_APPS)
     ROVSMC_CLI="$<TARGET_FILE:rovsmc_cli>"
     ROVSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROVSMC_BUILD_SIGNATURE="${ROVSMC_BUILD_SIGNATURE}")
-  add_dependencies(rovsmc_cli_tests rovsmc_cli)
+  add_dependencies(rovsmc_cli_tests rovsmc_cli rovsmc_pd_plugin rovsmc_test_plugin_faulty
+    rovsmc_test_plugin_missing_update)
+  target_compile_definitions(rovsmc_cli_tests PRIVATE  # test_plugin_cli.cpp
+    ROVSMC_PD_PLUGIN="$<TARGET_FILE:rovsmc_pd_plugin>"
+    ROVSMC_MISSING_UPDATE_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_missing_update>"
+    ROVSMC_FAULTY_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_faulty>")
   gtest_discover_tests(rovsmc_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 endif()
 
@@ -176,6 +181,7 @@ if(ROVSMC_BUILD_APPS)
   set(_matrix_env
     ROVSMC_CLI=$<TARGET_FILE:rovsmc_cli>
     ROVSMC_MATRIX_PROBE=$<TARGET_FILE:rovsmc_matrix_probe>
+    ROVSMC_PD_PLUGIN=$<TARGET_FILE:rovsmc_pd_plugin>
     ROVSMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     MPLBACKEND=Agg
     PYTHONDONTWRITEBYTECODE=1)

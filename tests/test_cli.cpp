@@ -323,9 +323,10 @@ TEST(Cli, MistypedOptionGetsADidYouMeanOnEveryCommand) {
   // Nothing close: the command's options are listed.
   const Result far = rovsmc("vehicle --zzzzzzzz");
   EXPECT_EQ(far.status, 2);
-  EXPECT_NE(far.output.find("rovsmc: error: '--zzzzzzzz' is not an option of `rovsmc vehicle`; "
-                            "allowed: --help, -h, --scenario, --set, --force, --json"),
-            std::string::npos)
+  EXPECT_NE(
+      far.output.find("rovsmc: error: '--zzzzzzzz' is not an option of `rovsmc vehicle`; "
+                      "allowed: --help, -h, --scenario, --set, --force, --allow-plugin, --json"),
+      std::string::npos)
       << far.output;
   // Other usage errors are the CLI's errors too, with the command's help.
   const Result missing = rovsmc("check");

@@ -294,7 +294,7 @@ TEST(PluginController, FileThatIsNotALibraryGivesDlopensError) {
 TEST(PluginController, CreateFailureCarriesThePluginsMessage) {
   const std::string short_kp = load_error(kPd, {{"kp", {1.0, 2.0, 3.0}}});
   EXPECT_TRUE(contains(short_kp, "plugin " + kPd.string() + ": rovsmc_plugin_create failed"));
-  EXPECT_TRUE(contains(short_kp, "kp: wants four values [x, y, z, psi]"));
+  EXPECT_TRUE(contains(short_kp, "kp: wants one value or four [x, y, z, psi]"));
   EXPECT_TRUE(contains(load_error(kPd, {{"kd", {1.0, -2.0, 3.0, 4.0}}}),
                        "kd: every value must be finite and >= 0"));
   EXPECT_TRUE(contains(load_error(kPd, {{"kpp", {1.0}}}),

@@ -15,6 +15,7 @@
  * Parameters (controllers.NAME.parameters), each optional:
  *   kp: [x, y, z, psi]   N/m, N/m, N/m, N m/rad        default [20, 20, 20, 5]
  *   kd: [x, y, z, psi]   N s/m, N s/m, N s/m, N m s/rad default [10, 10, 10, 2]
+ *   (kp and kd: four values, or one for all four DOF)
  *   velocity_filter_time_constant: T_f [s] >= 0        default 0.05 (0: no filter)
  * The defaults are of the order POLARIS needs (M about 8-11 kg, 2.7 kg m^2), not tuned.
  * Gains must be finite and >= 0; an unknown name or a wrong count fails create.
@@ -55,15 +56,18 @@ static int fail(char* message, size_t message_size, const char* text, const char
 static int read_gains(const rovsmc_plugin_parameter* p, double* out, size_t want, char* message,
                       size_t message_size) {
   size_t i;
-  if (p->count != want) {
-    if (want == 1) return fail(message, message_size, "%s: wants one value", p->name);
-    return fail(message, message_size, "%s: wants four values [x, y, z, psi]", p->name);
+  /* One value for all DOF, as a scenario's per-DOF keys take it, or `want` values. */
+  if (want == 1 && p->count != 1)
+    return fail(message, message_size, "%s: wants one value", p->name);
+  if (p->count != want && p->count != 1) {
+    return fail(message, message_size, "%s: wants one value or four [x, y, z, psi]", p->name);
   }
   for (i = 0; i < want; ++i) {
-    if (!isfinite(p->values[i]) || p->values[i] < 0.0) {
+    const double v = p->values[p->count == 1 ? 0 : i];
+    if (!isfinite(v) || v < 0.0) {
       return fail(message, message_size, "%s: every value must be finite and >= 0", p->name);
     }
-    out[i] = p->values[i];
+    out[i] = v;
   }
   return 0;
 }

@@ -30,13 +30,15 @@ inline constexpr std::array<Named<EstimatorType>, 4> kEstimatorTypes{{
 
 /// The control law.
 enum class LawType : unsigned char {
-  tsm,  ///< the paper's (adaptive) terminal sliding-mode law, eqs. (37)-(41) (control_law.hpp)
-  pid,  ///< ArduSub's cascaded PID (ardusub_pid.hpp)
+  tsm,     ///< the paper's (adaptive) terminal sliding-mode law, eqs. (37)-(41) (control_law.hpp)
+  pid,     ///< ArduSub's cascaded PID (ardusub_pid.hpp)
+  plugin,  ///< the user's own, a shared library (rovsmc_plugin.h, plugin_controller.hpp)
 };
 
-inline constexpr std::array<Named<LawType>, 2> kLawTypes{{
+inline constexpr std::array<Named<LawType>, 3> kLawTypes{{
     {"tsm", LawType::tsm},
     {"pid", LawType::pid},
+    {"plugin", LawType::plugin},
 }};
 
 constexpr const char* name(EstimatorType type) {

@@ -12,6 +12,8 @@
 //     law:       tsm  tau, s = eqs. (37)-(41) at (eta_hat, nu_hat, psi_m, eta_d, K), K the
 //                     caller's (integrated with the plant: eq. (40) with the held s)
 //                pid  ArduSub's cascade (ardusub_pid.hpp) on y and nu_hat, with dt
+//                plugin  the user's library (plugin_controller.hpp) on t, y and the reference:
+//                     its tau, or its thrust commands (clamped to the limits, not allocated)
 //     allocation: f_cmd = allocation(tau), OutputFeedbackLaw::allocate (the paper's or WLS)
 //
 // The update allocates nothing, throws nothing and does no I/O. A non-finite tau (an estimator
@@ -26,11 +28,13 @@
 #include "rovsmc/kalman_estimator.hpp"
 #include "rovsmc/levant_differentiator.hpp"
 #include "rovsmc/output_feedback.hpp"
+#include "rovsmc/plugin_controller.hpp"
 
 namespace rovsmc {
 
 /// What one update reads.
 struct CompositionInputs {
+  double t = 0.0;                ///< the update's time [s] (a plugin's input)
   double dt = 0.0;               ///< since the previous update (the first: the period) [s]
   PositionMeasurement measured;  ///< y and its heading
   SignalSample reference{Vec4::Zero(), Vec4::Zero(), Vec4::Zero()};
@@ -51,6 +55,9 @@ struct CompositionOutput {
   int allocation_iterations = 0;
   bool allocation_converged = true;
   bool tau_replaced = false;  ///< the law's tau was not finite: zero was allocated
+  /// A plugin law's fault (plugin_controller.hpp): tau and the commands are zero, and the run
+  /// is to stop with its numerical fault. none for the other laws.
+  PluginFault plugin_fault = PluginFault::none;
 };
 
 /// The controller of one composition. Holds a reference to `controller` (the loop's
@@ -68,11 +75,19 @@ class CompositionController {
   /// The estimators at eta_hat(0), nu_hat(0) (body), the law's memory cleared.
   void reset(const Vec4& eta_hat, const Vec4& nu_hat) noexcept;
 
+  /// The loaded library of a plugin law (law.type plugin), which must outlive this; without
+  /// one, a plugin law's update is the fault update_failed.
+  void set_plugin(PluginController* plugin) noexcept { plugin_ = plugin; }
+
   /// One update (see the top of this file).
   const CompositionOutput& update(const CompositionInputs& in) noexcept;
 
  private:
+  // A plugin law: its tau, or its thrust commands (clamped to the limits), or a fault.
+  void plugin_update(const CompositionInputs& in) noexcept;
+
   const OutputFeedbackLaw& controller_;
+  PluginController* plugin_ = nullptr;
   LevantDifferentiator levant_;
   KalmanEstimator kalman_lo_;
   KalmanEstimator kalman_hi_;

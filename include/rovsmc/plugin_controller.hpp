@@ -43,6 +43,13 @@ struct PluginParameter {
   std::vector<double> values;
 };
 
+/// A scenario's plugin law (law.type plugin): the library and its parameters
+/// (controllers.NAME.plugin, controllers.NAME.parameters; docs/plugins.md).
+struct PluginLawParameters {
+  std::string library;  ///< the shared library's path (the reader makes it absolute)
+  std::vector<PluginParameter> parameters;
+};
+
 /// The vehicle as a plugin sees it (rovsmc_plugin_vehicle): `nominal`'s parameters, M's
 /// diagonal and g, and the layout's thruster count (1..kMaxThrusters).
 rovsmc_plugin_vehicle plugin_vehicle(const VehicleModel& nominal, int thruster_count);

@@ -12,6 +12,7 @@
 #include "rovsmc/kalman_estimator.hpp"
 #include "rovsmc/levant_differentiator.hpp"
 #include "rovsmc/observer.hpp"
+#include "rovsmc/plugin_controller.hpp"
 #include "rovsmc/preset_names.hpp"
 
 namespace rovsmc {
@@ -41,6 +42,7 @@ struct ControllerParameters {
   LawType law_type = LawType::tsm;
   ControlLawParameters law;      ///< tsm
   ArduSubPidParameters pid;      ///< pid (its output scale is set from the thrusters)
+  PluginLawParameters plugin;    ///< plugin: the library and its parameters
   OpenLoopParameters open_loop;  ///< off, except in the open_loop preset
 
   /// The paper's composition (sliding_mode + tsm), which runs in the continuous loop, the

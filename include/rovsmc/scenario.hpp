@@ -98,6 +98,10 @@ inline constexpr std::size_t kMaxScenarioValues = 100000;  ///< YAML nodes, alia
 struct WorkLimits {
   double max_steps = 1e9;      ///< RK4 steps per controller (about 2 h on one core)
   double max_csv_bytes = 2e9;  ///< estimated size of one controller's CSV [bytes]
+  /// The plugin libraries the command line allows (--allow-plugin PATH; docs/plugins.md): a
+  /// scenario that names another is refused, since loading a plugin runs its code and scenario
+  /// files travel between people. Compared as canonical paths.
+  std::vector<std::string> allowed_plugins;
   /// No limit but the exactness one (2^53 steps), for a run asked for on purpose.
   static WorkLimits none();
 };

@@ -56,6 +56,10 @@ class LogSink {
 inline constexpr std::int64_t kStopPollSteps = 1024;
 
 /// Where and why a run stopped early.
+/// NumericalFault::state_index of a controller whose output was refused (a plugin's fault: its
+/// value is the PluginFault, plugin_controller.hpp).
+inline constexpr int kControllerOutputFault = kStateSize;
+
 struct NumericalFault {
   double time = 0.0;     ///< [s]
   int state_index = -1;  ///< component of ClosedLoopState::x, see state_name()

@@ -149,6 +149,9 @@ struct Study {
   /// with its numeric draws set typed (internal; null, or read with other overrides than
   /// `set`: every sample goes through text; see with_set()).
   std::shared_ptr<const detail::ResolvedScenario> resolved;
+  /// What the command line allows (its plugins, WorkLimits::allowed_plugins), for every read
+  /// of the base scenario.
+  WorkLimits limits;
   /// The base's layout first; then, for each sweep key and `vary` choice (not per DOF) of which
   /// a value gives other thrusters than the base (`vehicle`, `thrusters.layout`), every value
   /// of that key with its thrusters, in value_columns() order. Found at load time: runs.csv's
@@ -168,9 +171,9 @@ struct Study {
 
 /// Parses a study; a relative `base:` is relative to `directory`. Throws StudyError.
 Study parse_study(const std::string& text, const std::string& source_name,
-                  const std::string& directory);
+                  const std::string& directory, const WorkLimits& limits = {});
 /// Reads and parses the study file at `path`. Throws StudyError.
-Study load_study(const std::string& path);
+Study load_study(const std::string& path, const WorkLimits& limits = {});
 
 /// One drawn value of a sample (a value column's field): the number the sample ran with, where
 /// it ran with one (a draw, a scale factor, a sweep value or choice that is one plain number,

@@ -48,6 +48,7 @@ if(ROVSMC_BUILD_TESTS AND ROVSMC_BUILD_APPS)
     PYTHONPATH=${ROVSMC_PYTHON_DIR}
     ROVSMC_CLI=$<TARGET_FILE:rovsmc_cli>
     ROVSMC_KERNEL_TRACE=$<TARGET_FILE:rovsmc_kernel_trace>
+    ROVSMC_PD_PLUGIN=$<TARGET_FILE:rovsmc_pd_plugin>
     ROVSMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     MPLBACKEND=Agg)
   # One ctest entry per test file, so that ctest -j runs them side by side.

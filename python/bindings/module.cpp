@@ -95,22 +95,26 @@ struct PyScenario {
   std::vector<std::string> overrides;
   Scenario scenario;
   std::string label;  // the name metrics.json gives the scenario (source_name())
+  std::vector<std::string> allowed_plugins;  // load_scenario(allow_plugins=...): WorkLimits
 
-  static PyScenario load(std::optional<std::string> path, std::vector<std::string> overrides) {
-    PyScenario s{std::move(path), std::nullopt, {}, std::move(overrides), {}, {}};
+  static PyScenario load(std::optional<std::string> path, std::vector<std::string> overrides,
+                         std::vector<std::string> allowed_plugins = {}) {
+    PyScenario s{std::move(path), std::nullopt, {}, std::move(overrides), {}, {}, {}};
     s.label = s.path ? *s.path : "(built-in paper scenario)";
+    s.allowed_plugins = std::move(allowed_plugins);
     s.parse();
     return s;
   }
   static PyScenario from_text(std::string text, std::string base_dir,
-                              std::vector<std::string> overrides, std::string label = kTextName) {
+                              std::vector<std::string> overrides, std::string label = kTextName,
+                              std::vector<std::string> allowed_plugins = {}) {
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
       throw ScenarioError(std::string(kTextName) +
                           ": the scenario text is empty; give it at least one key, or "
                           "load_scenario() for the paper's built-in scenario");
     }
-    PyScenario s{std::nullopt, std::move(text), std::move(base_dir), std::move(overrides),
-                 {},           std::move(label)};
+    PyScenario s{std::nullopt, std::move(text),  std::move(base_dir),       std::move(overrides),
+                 {},           std::move(label), std::move(allowed_plugins)};
     s.parse();
     return s;
   }
@@ -122,18 +126,22 @@ struct PyScenario {
   }
   // Pickling: the resolved YAML (to_yaml reads back bit for bit) and the source's name; the
   // unpickled scenario is that text, without path or overrides (they are in the text).
-  py::tuple state() const { return py::make_tuple(to_yaml(scenario), label); }
+  py::tuple state() const { return py::make_tuple(to_yaml(scenario), label, allowed_plugins); }
   static PyScenario from_state(const py::tuple& t) {
-    if (t.size() != 2) throw std::runtime_error("rovsmc.Scenario: bad pickle state");
-    return from_text(t[0].cast<std::string>(), "", {}, t[1].cast<std::string>());
+    if (t.size() != 3) throw std::runtime_error("rovsmc.Scenario: bad pickle state");
+    return from_text(t[0].cast<std::string>(), "", {}, t[1].cast<std::string>(),
+                     t[2].cast<std::vector<std::string>>());
   }
   static constexpr const char* kTextName = "<text>";
 
   void parse() {
+    WorkLimits limits;
+    limits.allowed_plugins = allowed_plugins;
     if (text) {
-      scenario = parse_scenario_in(*text, kTextName, base_dir, overrides);
+      scenario = parse_scenario_in(*text, kTextName, base_dir, overrides, limits);
     } else {
-      scenario = path ? load_scenario(*path, overrides) : default_scenario_with(overrides);
+      scenario =
+          path ? load_scenario(*path, overrides, limits) : default_scenario_with(overrides, limits);
     }
   }
   // The name metrics.json gives the scenario, as `rovsmc run` writes it.
@@ -345,9 +353,12 @@ py::dict runs_table(const Study& study, const std::vector<StudyRun>& runs) {
 }
 
 PyStudy run_study_unchecked(const std::filesystem::path& path, std::optional<long long> samples,
-                            std::optional<int> threads) {
+                            std::optional<int> threads,
+                            const std::vector<std::filesystem::path>& allow_plugins) {
   PyStudy out;
-  out.study = load_study(path.string());
+  WorkLimits limits;
+  for (const std::filesystem::path& p : allow_plugins) limits.allowed_plugins.push_back(p.string());
+  out.study = load_study(path.string(), limits);
   if (samples) {
     if (*samples < 1) {
       throw StudyError("samples=" + std::to_string(*samples) +
@@ -380,9 +391,10 @@ PyStudy run_study_unchecked(const std::filesystem::path& path, std::optional<lon
 // Every error of a study is a StudyError (a ValueError), whatever raised it inside, but for
 // Python's own (KeyboardInterrupt) and a file that cannot be written (OutputError).
 PyStudy run_study(const std::filesystem::path& path, std::optional<long long> samples,
-                  std::optional<int> threads) {
+                  std::optional<int> threads,
+                  const std::vector<std::filesystem::path>& allow_plugins) {
   try {
-    return run_study_unchecked(path, samples, threads);
+    return run_study_unchecked(path, samples, threads, allow_plugins);
   } catch (const py::error_already_set&) {
     throw;
   } catch (const StudyError&) {
@@ -733,13 +745,17 @@ void define_scenarios(py::module_& m) {
       "load_scenario",
       [](const std::optional<std::filesystem::path>& path, std::vector<std::string> overrides,
          const std::optional<std::string>& text,
-         const std::optional<std::filesystem::path>& base_dir) {
+         const std::optional<std::filesystem::path>& base_dir,
+         const std::vector<std::filesystem::path>& allow_plugins) {
+        std::vector<std::string> allowed;
+        for (const std::filesystem::path& p : allow_plugins) allowed.push_back(p.string());
         if (text) {
           if (path) {
             throw py::value_error("load_scenario: give path or text=, not both");
           }
           return PyScenario::from_text(*text, base_dir ? base_dir->string() : "",
-                                       std::move(overrides));
+                                       std::move(overrides), PyScenario::kTextName,
+                                       std::move(allowed));
         }
         if (base_dir) {
           throw py::value_error(
@@ -747,15 +763,18 @@ void define_scenarios(py::module_& m) {
               "its own directory");
         }
         return PyScenario::load(path ? std::optional<std::string>(path->string()) : std::nullopt,
-                                std::move(overrides));
+                                std::move(overrides), std::move(allowed));
       },
       py::arg("path") = py::none(), py::arg("overrides") = std::vector<std::string>{},
       py::kw_only(), py::arg("text") = py::none(), py::arg("base_dir") = py::none(),
+      py::arg("allow_plugins") = std::vector<std::filesystem::path>{},
       "Reads the scenario file `path` (None: the built-in paper scenario, scenarios/paper.yaml), "
       "or parses the YAML `text` instead (error locations read '<text>:LINE:COL'; a relative "
       "vehicle file path in it starts at `base_dir`, default the working directory), and "
-      "applies `overrides` ('KEY.PATH=VALUE', as --set) in order. Raises ScenarioError with "
-      "the command line's message.");
+      "applies `overrides` ('KEY.PATH=VALUE', as --set) in order. A scenario naming a "
+      "plugin law (controllers.NAME.plugin) loads only a library listed in `allow_plugins` "
+      "(as --allow-plugin; docs/plugins.md). Raises ScenarioError with the command line's "
+      "message.");
 }
 
 void define_runs(py::module_& m) {
@@ -812,10 +831,12 @@ void define_studies(py::module_& m) {
       .def("__len__", [](const PyStudy& s) { return s.runs.size(); });
 
   m.def("study", &run_study, py::arg("path"), py::arg("samples") = py::none(),
-        py::arg("threads") = py::none(),
+        py::arg("threads") = py::none(), py::kw_only(),
+        py::arg("allow_plugins") = std::vector<std::filesystem::path>{},
         "Runs the study file `path` (studies/*.yaml, docs/studies.md) as `rovsmc study` does: "
         "`samples` replaces the file's count, `threads` (None: every core) runs samples in "
-        "parallel with the same results. Returns a StudyResult. Raises StudyError (a bad file, "
+        "parallel with the same results; `allow_plugins` as in load_scenario. Returns a "
+        "StudyResult. Raises StudyError (a bad file, "
         "samples or threads, or any other failure of the study); Ctrl-C stops it "
         "(KeyboardInterrupt).");
 }

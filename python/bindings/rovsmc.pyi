@@ -84,10 +84,13 @@ class Scenario:
         """d(t), earth-fixed [N, N, N, N m]."""
 
 def load_scenario(path: Optional[_Path] = None, overrides: Sequence[str] = (), *,
-                  text: Optional[str] = None, base_dir: Optional[_Path] = None) -> Scenario:
+                  text: Optional[str] = None, base_dir: Optional[_Path] = None,
+                  allow_plugins: Sequence[_Path] = ()) -> Scenario:
     """Reads the scenario file `path` (None: the built-in paper scenario), or parses the YAML
     `text` (relative vehicle paths from `base_dir`, default the working directory), and
-    applies `overrides` in order. Raises ScenarioError with the command line's message."""
+    applies `overrides` in order. A plugin law's library loads only when listed in
+    `allow_plugins` (as --allow-plugin). Raises ScenarioError with the command line's
+    message."""
 
 class Run:
     """The log and metrics of one simulated controller."""
@@ -133,7 +136,7 @@ class StudyResult:
     def __len__(self) -> int: ...
 
 def study(path: _Path, samples: Optional[int] = None,
-          threads: Optional[int] = None) -> StudyResult:
+          threads: Optional[int] = None, *, allow_plugins: Sequence[_Path] = ()) -> StudyResult:
     """Runs a study file as `rovsmc study` does (threads None: every core; same results for
     any thread count). Raises StudyError (bad file, samples or threads, or any other failure
     of the study); Ctrl-C raises KeyboardInterrupt."""

@@ -40,6 +40,11 @@ COMPOSITIONS = {
     "antsmc_levant": "preset: antsmc, observer: {type: levant, lipschitz: 20}",
     "smc_ideal": "preset: smc, observer: {type: ideal}",
 }
+# The user's own law: the example PD plugin (examples/plugin/pd_plugin.c), where ctest builds
+# it; every command then gets --allow-plugin PLUGIN (test_matrix.py's cli()).
+PLUGIN = os.environ.get("ROVSMC_PD_PLUGIN", "")
+if PLUGIN:
+    COMPOSITIONS["pd_plugin"] = f"plugin: '{PLUGIN}', parameters: {{kp: [20, 20, 20, 5]}}"
 RUN_CONTROLLERS = CONTROLLERS + tuple(COMPOSITIONS)  # every controller of a row's scenario
 DURATION = 0.2  # [s] of every run: long enough for several control periods and sensor samples
 
@@ -63,8 +68,9 @@ class Configuration:
     def sampled(self):
         return SAMPLINGS[self.sampling] > 0
 
-    def scenario_yaml(self):
-        """The scenario of this configuration (the paper's, with this vehicle and choices)."""
+    def scenario_yaml(self, plugin=True):
+        """The scenario of this configuration (the paper's, with this vehicle and choices);
+        without the plugin controller when `plugin` is false."""
         vehicle = VEHICLES[self.vehicle][0]
         lines = [
             f"# combination matrix: {self.id}",
@@ -81,6 +87,8 @@ class Configuration:
         for name in CONTROLLERS:
             lines.append(f"  {name}: {{rate_hz: {rate}}}" if rate else f"  {name}: {{}}")
         for name, keys in COMPOSITIONS.items():
+            if name == "pd_plugin" and not plugin:
+                continue
             if rate:
                 keys += f", law: {{period: {1 / rate}}}" if name == "pid" else f", rate_hz: {rate}"
             lines.append(f"  {name}: {{{keys}}}")

@@ -18,8 +18,12 @@ from pathlib import Path
 
 import pytest
 
-from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, RUN_CONTROLLERS, SAMPLINGS, VEHICLES,
-                    configurations)
+from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, PLUGIN, RUN_CONTROLLERS, SAMPLINGS,
+                    VEHICLES, configurations)
+
+# A row's scenario may name the example plugin: every command and load allows it.
+ALLOW = ["--allow-plugin", PLUGIN] if PLUGIN else []
+ALLOW_PY = [PLUGIN] if PLUGIN else []
 
 CONFIGURATIONS = configurations()
 IDS = [c.id for c in CONFIGURATIONS]
@@ -31,7 +35,7 @@ def cli(*args, expect=0):
     path = os.environ.get("ROVSMC_CLI")
     if not path:
         pytest.skip("ROVSMC_CLI is not set (run the matrix through ctest)")
-    result = subprocess.run([path, *map(str, args)], capture_output=True, text=True,
+    result = subprocess.run([path, *map(str, args), *ALLOW], capture_output=True, text=True,
                             stdin=subprocess.DEVNULL)
     if result.returncode != expect:
         raise AssertionError(f"rovsmc {' '.join(map(str, args))}: exit {result.returncode}, "
@@ -39,9 +43,9 @@ def cli(*args, expect=0):
     return result
 
 
-def write_scenario(config, directory):
+def write_scenario(config, directory, plugin=True):
     path = Path(directory) / "scenario.yaml"
-    path.write_text(config.scenario_yaml())
+    path.write_text(config.scenario_yaml(plugin))
     return path
 
 
@@ -248,8 +252,14 @@ def test_kernel_and_c_api(config, tmp_path):
     probe = os.environ.get("ROVSMC_MATRIX_PROBE")
     if not probe:
         pytest.skip("ROVSMC_MATRIX_PROBE is not set (run the matrix through ctest)")
-    scenario = write_scenario(config, tmp_path)
-    for name in RUN_CONTROLLERS:
+    if PLUGIN:
+        # The probe (the kernel's loader and the C API) allows no plugin: a scenario naming one
+        # is refused as a whole, saying how to allow it.
+        result = subprocess.run([probe, write_scenario(config, tmp_path), "antsmc", "40"],
+                                capture_output=True, text=True)
+        assert result.returncode != 0 and "--allow-plugin" in result.stderr, result.stderr
+    scenario = write_scenario(config, tmp_path, plugin=False)
+    for name in (n for n in RUN_CONTROLLERS if n != "pd_plugin"):
         result = subprocess.run([probe, scenario, name, "40"], capture_output=True, text=True)
         assert result.returncode == 0, result.stderr
         report = json.loads(result.stdout)
@@ -294,7 +304,7 @@ def rovsmc_module():
 def test_python_simulate(config, tmp_path):
     rovsmc = rovsmc_module()
     scenario_path = write_scenario(config, tmp_path)
-    scenario = rovsmc.load_scenario(str(scenario_path))
+    scenario = rovsmc.load_scenario(str(scenario_path), allow_plugins=ALLOW_PY)
     cli("run", "--scenario", scenario_path, "--out", tmp_path / "cli", "-q")
     for name in RUN_CONTROLLERS:
         run = rovsmc.simulate(scenario, name)
@@ -312,7 +322,7 @@ def test_python_study(config, tmp_path):
     rovsmc = rovsmc_module()
     study = study_file(config, tmp_path)
     cli("study", study, "--threads", 2, "--out", tmp_path / "cli", "--no-plots", "-q")
-    result = rovsmc.study(str(study), threads=2)
+    result = rovsmc.study(str(study), threads=2, allow_plugins=ALLOW_PY)
     assert len(result) == 2 * len(RUN_CONTROLLERS)
     lengths = {len(column) for column in result.runs.values()}
     assert lengths == {len(result)}
@@ -325,7 +335,7 @@ def test_python_study_mixed_vehicles(config, tmp_path):
     rovsmc = rovsmc_module()
     study = mixed_study_file(config, tmp_path)
     cli("study", study, "--threads", 2, "--out", tmp_path / "cli", "--no-plots", "-q")
-    result = rovsmc.study(str(study), threads=2)
+    result = rovsmc.study(str(study), threads=2, allow_plugins=ALLOW_PY)
     assert len(result) == len(VEHICLES) * len(RUN_CONTROLLERS)
     result.to_csv(tmp_path / "py_runs.csv")
     assert (tmp_path / "py_runs.csv").read_bytes() == (tmp_path / "cli" / "runs.csv").read_bytes()
@@ -334,7 +344,7 @@ def test_python_study_mixed_vehicles(config, tmp_path):
 @pytest.mark.parametrize("config", CONFIGURATIONS, ids=IDS)
 def test_python_controller(config, tmp_path):
     rovsmc = rovsmc_module()
-    scenario = rovsmc.load_scenario(str(write_scenario(config, tmp_path)))
+    scenario = rovsmc.load_scenario(str(write_scenario(config, tmp_path)), allow_plugins=ALLOW_PY)
     for name in COMPOSITIONS:  # the kernel runs the paper's composition only
         with pytest.raises(rovsmc.ScenarioError, match="law.type"):
             rovsmc.Controller(scenario, name)
@@ -375,7 +385,7 @@ def test_python_plant(config, tmp_path):
     a finite state, bad commands refused; with the ideal sensor and a sampled controller, the
     loop is simulate()'s run (the plant sees the true eta, so a noisy sensor differs)."""
     rovsmc = rovsmc_module()
-    scenario = rovsmc.load_scenario(str(write_scenario(config, tmp_path)))
+    scenario = rovsmc.load_scenario(str(write_scenario(config, tmp_path)), allow_plugins=ALLOW_PY)
     plant = rovsmc.Plant(scenario)
     controller = rovsmc.Controller(scenario, "antsmc")
     assert scenario.B.shape == (4, config.thrusters)

@@ -109,3 +109,26 @@ def test_stubs_name_what_the_module_has():
             runtime = {n for n in dir(getattr(rovsmc, node.name)) if not n.startswith("_")}
             assert members - {"__init__", "__len__"} == runtime, node.name
     assert stubbed == public
+
+
+# --- a plugin law (docs/plugins.md): loaded only when allow_plugins names it -------------------
+
+def test_a_plugin_law_runs_when_allowed_and_is_refused_otherwise(tmp_path):
+    import os  # noqa: PLC0415
+
+    plugin = os.environ.get("ROVSMC_PD_PLUGIN")
+    if not plugin:
+        pytest.skip("ROVSMC_PD_PLUGIN is not set (run through ctest)")
+    text = (f"simulation: {{duration: 20, settling_time: 10}}\n"
+            f"controllers: {{pd: {{plugin: '{plugin}', parameters: {{kp: [20, 20, 20, 5]}}, "
+            f"rate_hz: 100}}}}\n")
+    with pytest.raises(rovsmc.ScenarioError, match="--allow-plugin"):
+        rovsmc.load_scenario(text=text)
+    scenario = rovsmc.load_scenario(text=text, allow_plugins=[plugin])
+    run = rovsmc.simulate(scenario, "pd")
+    assert run.status == "ok"
+    assert run.metrics["tracking_rms"]["x"] < 0.05
+    # A copy (pickling, as multiprocessing does) keeps the permission.
+    import pickle  # noqa: PLC0415
+    again = pickle.loads(pickle.dumps(scenario))
+    assert rovsmc.simulate(again, "pd").metrics == run.metrics
