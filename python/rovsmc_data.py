@@ -50,6 +50,11 @@ PAPER_THRUSTER_FIGURES = {11: ["antsmc"], 12: ["ntsmc"], 13: ["smc"], 14: CONTRO
                           16: ["antsmc_bl"], 17: ["ntsmc_bl"], 18: ["smc_bl"], 19: BL_RUNS}
 
 
+# The figures of `rovsmc compare` (DIR/figures/NAME.png, .svg) of all its runs together; each run
+# has thruster_figure(run) besides.
+COMPARE_FIGURES = ["tracking", "estimate_errors"]
+
+
 def thruster_figure(run):
     """The base name of the file (in DIR/figures) of run's thruster forces, for a vehicle other
     than POLARIS."""

@@ -12,8 +12,8 @@ figure. numpy and matplotlib are passed in by the caller.
 import math
 import os
 
-from rovsmc_data import (BL_RUNS, CONTROLLERS, DOF, NAME, NU, InputError, atomic_write, fmt,
-                         make_dir, remove, thruster_figure)
+from rovsmc_data import (BL_RUNS, COMPARE_FIGURES, CONTROLLERS, DOF, NAME, NU, InputError,
+                         atomic_write, fmt, make_dir, remove, thruster_figure)
 from rovsmc_report import VELOCITY_ERROR_LIMIT
 
 PROG = "rovsmc_plot"
@@ -73,10 +73,11 @@ def base(run):
 class Plotter:
     def __init__(self, np, plt, mpl, dirpath, metrics, runs, quiet, layout="paper"):
         """layout "paper": the six runs of `rovsmc paper`, Figs. 3-19; "run": the runs of
-        `rovsmc run` (any controllers, any names), four figures per run (run_tasks())."""
+        `rovsmc run` (any controllers, any names), four figures per run (run_tasks());
+        "compare": the runs of `rovsmc compare` overlaid (compare_tasks())."""
         self.np, self.plt, self.mpl = np, plt, mpl
         self.layout = layout
-        others = [base(r) for r in runs if base(r) not in COLOR]
+        others = [self.base(r) for r in runs if self.base(r) not in COLOR]
         self.color = dict(COLOR, **{c: OTHER_COLORS[i % len(OTHER_COLORS)]
                                     for i, c in enumerate(dict.fromkeys(others))})
         self.figdir = os.path.join(dirpath, "figures")
@@ -148,12 +149,37 @@ class Plotter:
                        handlelength=3.0)
         return fig
 
+    def base(self, run):
+        """The controller a run is of (base(run)); in a comparison every run is its own."""
+        return run if self.layout == "compare" else base(run)
+
     def name(self, run):
-        """The controller's name in a legend: the paper's for its three, else the run's."""
-        return NAME.get(base(run), base(run))
+        """The controller's name in a legend: the paper's for its three, else the run's; in a
+        comparison the name it has in metrics.json and report.md."""
+        return run if self.layout == "compare" else NAME.get(base(run), base(run))
 
     def overlay(self, run):
-        return OVERLAY.get(base(run), OVERLAY["antsmc"])
+        """The overlay style of a run's curves; in a comparison the styles of the paper's three
+        in the order of the runs, so that any names stay distinguishable."""
+        if self.layout == "compare":
+            styles = list(OVERLAY.values())
+            return styles[list(self.runs).index(run) % len(styles)]
+        return OVERLAY.get(self.base(run), OVERLAY["antsmc"])
+
+    def solid(self, run):
+        """overlay(run) with a thin solid line for a dashed one: dashes break up a signal that
+        chatters (a sliding-mode observer's estimate error)."""
+        style = dict(self.overlay(run))
+        if style["linestyle"] != "-":
+            style.update(linestyle="-", linewidth=0.8)
+        return style
+
+    def marker_level(self, run):
+        """The height of a run's convergence marker, a fraction of the error axis: one level
+        per controller, so that markers at the same time do not hide each other."""
+        if self.layout == "compare":
+            return 0.9 - 0.14 * (list(self.runs).index(run) % 5)
+        return {"antsmc": 0.9, "ntsmc": 0.76, "smc": 0.62}.get(self.base(run), 0.9)
 
     def line(self, label, **style):
         return self.mpl.lines.Line2D([], [], label=label, **style)
@@ -265,7 +291,7 @@ class Plotter:
         S = self.m.settling
         band = self.m.band
         handles = [self.line("reference $\\eta_d$", **REF)]
-        handles += [self.line(self.name(n), color=self.color[base(n)],
+        handles += [self.line(self.name(n), color=self.color[self.base(n)],
                               **self.overlay(n)) for n in names]
         handles.append(self.line(f"convergence band ±{fmt(band)}", color="0.5", linewidth=0.8,
                                  linestyle=(0, (5, 3))))
@@ -284,16 +310,15 @@ class Plotter:
             ref = self.runs[names[0]]
             for n in names:
                 r = self.runs[n]
-                c = base(n)
+                c = self.base(n)
                 tt, yy = self.decimate(r.t, r[d])
                 ax.plot(tt, yy, color=self.color[c], **self.overlay(c))
                 tt, ee = self.decimate(r.t, r[d] - r[d + "_d"])
                 ae.plot(tt, ee, color=self.color[c], **self.overlay(c))
                 tc = self.m.c(n, "convergence_time", d)
                 if tc is not None:
-                    level = {"antsmc": 0.9, "ntsmc": 0.76, "smc": 0.62}.get(c, 0.9)
-                    ae.plot([tc], [level * elim], marker="v", color=self.color[c], markersize=7,
-                            markeredgecolor="white", markeredgewidth=0.5, zorder=6,
+                    ae.plot([tc], [self.marker_level(n) * elim], marker="v", color=self.color[c],
+                            markersize=7, markeredgecolor="white", markeredgewidth=0.5, zorder=6,
                             linestyle="none")
             tt, yy = self.decimate(ref.t, ref[d + "_d"])
             ax.plot(tt, yy, **REF)
@@ -483,7 +508,7 @@ class Plotter:
         """tau_x..tau_psi, the controller's output before allocation, of run `name`: the whole
         run and a zoom on the chattering window of the thruster figures."""
         run = self.runs[name]
-        c = base(name)
+        c = self.base(name)
         T = self.m.duration
         window = self.zoom
         channels = ["tau_" + d for d in DOF]
@@ -510,7 +535,7 @@ class Plotter:
         the thruster's limits dashed, when known) and a zoom on the chattering window of Figs.
         11-13, its span shared by the runs of `set_names`."""
         run = self.runs[name]
-        c = base(name)
+        c = self.base(name)
         T = self.m.duration
         t0, t1 = self.zoom
         v = self.vehicle
@@ -541,6 +566,55 @@ class Plotter:
                             self.zoom)
         return self.save(fig, figure)
 
+    # -- `rovsmc compare`: the estimate errors of every controller ---------------------------
+
+    def estimate_errors(self, figure, names, title):
+        """eta - eta_hat (left) and nu - nu_hat (right) per DOF of the runs `names`, overlaid;
+        each panel clipped to 2.5 x the largest error after settling (the first instants of
+        the observers' convergence are larger), ▼ at each run's observer_convergence_time."""
+        np = self.np
+        T = self.m.duration
+        S = self.m.settling
+        band = self.m.observer_band
+        handles = [self.line(self.name(n), color=self.color[self.base(n)], **self.solid(n))
+                   for n in names]
+        handles.append(self.line(f"observer convergence band ±{fmt(band)}", color="0.5",
+                                 linewidth=0.8, linestyle=(0, (5, 3))))
+        fig = self.figure(figure, title, 12, 10.0, handles)
+        axes = fig.subplots(4, 2)
+        for row, (d, v) in enumerate(zip(DOF, NU)):
+            for ax, key, unit, position in ((axes[row][0], d, DOF_UNIT[d], True),
+                                            (axes[row][1], v, NU_UNIT[v], False)):
+                late = 0.0
+                for n in names:
+                    r = self.runs[n]
+                    e = r[key] - r[key + "_hat"]
+                    late = max(late, float(np.abs(e[r.t >= S]).max()))
+                    tt, ee = self.decimate(r.t, e)
+                    ax.plot(tt, ee, color=self.color[self.base(n)], **self.solid(n))
+                lim = max(2.5 * late, 2.0 * band if position else 0.0)
+                if not lim > 0:   # exact estimates (the ideal estimator): any scale shows it
+                    lim = 2.0 * band
+                if position:
+                    for n in names:
+                        tc = self.m.c(n, "observer_convergence_time", d)
+                        if tc is not None:
+                            ax.plot([tc], [self.marker_level(n) * lim], marker="v",
+                                    color=self.color[self.base(n)], markersize=7,
+                                    markeredgecolor="white", markeredgewidth=0.5, zorder=6,
+                                    linestyle="none")
+                    for b in (-band, band):
+                        ax.axhline(b, color="0.5", linewidth=0.8, linestyle=(0, (5, 3)))
+                ax.axhline(0, color="0.75", linewidth=0.6)
+                ax.set_ylim(-lim, lim)
+                self.finish_time_axis(ax, 0, T, xlabel=(row == 3))
+                sym = DOF_TEX[key] if position else key
+                ax.set_ylabel(f"${sym} - \\hat{{{sym}}}$ [{unit}]")
+                what = "position" if position else "velocity"
+                ax.set_title(f"{what} estimate error ${sym} - \\hat{{{sym}}}$ (clipped"
+                             + ("; ▼ observer_convergence_time)" if position else ")"))
+        return self.save(fig, figure)
+
     # -- all --------------------------------------------------------------------------------
 
     def remove_temporaries(self):
@@ -560,6 +634,8 @@ class Plotter:
         """The figures as (method, arguments), in order: for POLARIS, Figs. 3-19."""
         if self.layout == "run":
             return self.run_tasks()
+        if self.layout == "compare":
+            return self.compare_tasks()
         return self.paper_tasks() if self.vehicle.paper else self.vehicle_tasks()
 
     def run_tasks(self):
@@ -576,6 +652,19 @@ class Plotter:
             t.append(("body_force", (f"tau_{run}", run, f"Body force τ of {n}")))
             t.append(("all_thrusters", (thruster_figure(run), run, names,
                                         f"Thruster forces of {n}")))
+        return t
+
+    def compare_tasks(self):
+        """A `rovsmc compare` output, its runs overlaid in metrics.json's order (COMPARE_FIGURES):
+        tracking (eta against eta_d and the error), estimate_errors (eta - eta_hat, nu - nu_hat),
+        then thrusters_RUN per run (every thruster, the zooms on one scale for all runs)."""
+        names = list(self.runs)
+        listed = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+        t = [("tracking", (COMPARE_FIGURES[0], names, f"Tracking of {listed}")),
+             ("estimate_errors", (COMPARE_FIGURES[1], names, f"Estimate errors of {listed}"))]
+        for run in names:
+            t.append(("all_thrusters", (thruster_figure(run), run, names,
+                                        f"Thruster forces of {run}")))
         return t
 
     def vehicle_tasks(self):

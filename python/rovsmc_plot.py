@@ -2,12 +2,15 @@
 """Figures 3-19 and the claims report of Wang, Gu, Gao, Zhu, from the output of `rovsmc paper`;
 or the figures of each run of a `rovsmc run` output.
 
-Usage: rovsmc_plot.py DIR [--figures-only | --report-only] [--quiet]
+Usage: rovsmc_plot.py DIR [--compare] [--figures-only | --report-only] [--quiet]
 
 A DIR without data/ but with metrics.json is the output of `rovsmc run` (DIR/NAME.csv per
 controller): for each completed run NAME it writes DIR/figures/tracking_NAME, positions_NAME,
 velocities_NAME (the observer's estimates), tau_NAME (the body force) and thrusters_NAME (each
 thruster scaled to its own signal, its limits dashed when in view), as PNG and SVG; no report.
+With --compare (the output of `rovsmc compare`, laid out as `rovsmc run`'s) it writes instead
+the runs overlaid, DIR/figures/tracking and estimate_errors, and thrusters_NAME per run, and
+DIR/report.md: one table of every controller's metrics (rovsmc_report.Comparison).
 
 Reads DIR/metrics.json and DIR/data/<run>.csv for the six runs antsmc, ntsmc, smc (sgn
 switching) and antsmc_bl, ntsmc_bl, smc_bl (boundary layer, eq. 65). Writes
@@ -56,6 +59,9 @@ def main(argv):
     only = parser.add_mutually_exclusive_group()
     only.add_argument("--figures-only", action="store_true", help="do not write DIR/report.md")
     only.add_argument("--report-only", action="store_true", help="do not draw the figures")
+    parser.add_argument("--compare", action="store_true",
+                        help="DIR is the output of `rovsmc compare`: the runs overlaid and a "
+                             "report.md comparing them")
     parser.add_argument("--quiet", "-q", action="store_true", help="print nothing on success")
     args = parser.parse_args(argv)
 
@@ -74,6 +80,23 @@ def main(argv):
 
     rovsmc_figures.setup(matplotlib)
     try:
+        if args.compare:
+            if not is_run_output(args.dir):
+                raise InputError(f"{args.dir}: no metrics.json beside NAME.csv (the layout of "
+                                 "`rovsmc compare --out DIR`)"
+                                 + (", but data/: the output of `rovsmc paper`"
+                                    if os.path.isdir(os.path.join(args.dir, "data")) else ""))
+            metrics, runs = load_run(args.dir, np)
+            plotter = rovsmc_figures.Plotter(np, plt, matplotlib, args.dir, metrics, runs,
+                                             args.quiet, layout="compare")
+            if not args.report_only:
+                plotter.all()
+            if not args.figures_only:
+                path = os.path.join(args.dir, "report.md")
+                write_text(path, rovsmc_report.Comparison(metrics, plotter.names()).build())
+                if not args.quiet:
+                    print(f"{PROG}: wrote {path}", flush=True)
+            return EXIT_OK
         if is_run_output(args.dir):
             # `rovsmc run`: the figures of each run; the report judges the paper's six runs.
             if args.report_only:

@@ -6,6 +6,9 @@ claims, then per claim the measured numbers, the criterion and the verdict ("hol
 hold"), then the metrics.json tables of every run. verdicts() reads the verdicts back from a
 report (for the tests). Every number is printed with fmt(): 4 significant digits, null as "—".
 
+Comparison(metrics, figures).build() is report.md of `rovsmc compare`: the metrics of every
+controller side by side, no claims judged.
+
 The claims are the paper's about its POLARIS (metrics.vehicle.paper). For another vehicle the
 same criteria are applied and reported as "criterion met" / "criterion not met", with this
 directory's figures: the paper's claims are not judged on a vehicle the paper did not test.
@@ -95,6 +98,23 @@ def vehicle_figures(numbers):
             if name not in names:
                 names.append(name)
     return names
+
+
+def metric_label(metrics, key):
+    """`key` [unit] of a metric, its unit from metric_schema (UNITS for an older rovsmc's)."""
+    unit = metrics.unit(key)
+    unit = UNITS.get(key) if unit is None else unit_text(unit)
+    return f"`{key}`" + (f" [{unit}]" if unit else "")
+
+
+def settings_table(m):
+    """The settings of the runs (metrics.json's "settings") that the metrics depend on."""
+    return table(["setting", "value"],
+                 [["duration [s]", fmt(m.duration)], ["step [s]", fmt(m.step)],
+                  ["log_interval [s]", fmt(m.log_interval)],
+                  ["settling_time [s]", fmt(m.settling)],
+                  ["convergence_band [m, rad]", fmt(m.band)],
+                  ["observer_convergence_band [m, rad]", fmt(m.observer_band)]])
 
 
 class Report:
@@ -516,9 +536,7 @@ class Report:
         return groups, scalars
 
     def label(self, key):
-        unit = self.m.unit(key)
-        unit = UNITS.get(key) if unit is None else unit_text(unit)
-        return f"`{key}`" + (f" [{unit}]" if unit else "")
+        return metric_label(self.m, key)
 
     def metrics_tables(self):
         out = ["## Metrics per controller, with and without boundary layer",
@@ -580,12 +598,7 @@ class Report:
         gen = m.data.get("generator", "—")
         scen = m.data.get("scenario", "—")
         head = self.title(gen, scen) + [
-                table(["setting", "value"],
-                      [["duration [s]", fmt(m.duration)], ["step [s]", fmt(m.step)],
-                       ["log_interval [s]", fmt(m.log_interval)],
-                       ["settling_time [s]", fmt(m.settling)],
-                       ["convergence_band [m, rad]", fmt(m.band)],
-                       ["observer_convergence_band [m, rad]", fmt(m.observer_band)]]),
+                settings_table(m),
                 "## Summary",
                 table(["claim", "figures" if self.paper else "figures here", "criterion",
                        "verdict" if self.paper else "on this vehicle"],
@@ -594,3 +607,70 @@ class Report:
                        for l, t, f, crit, ok in self.claims])]
         text = "\n\n".join(head + self.sections + [self.metrics_tables()]) + "\n"
         return text
+
+
+class Comparison:
+    """report.md of `rovsmc compare`: one table with a row per controller of metrics.json (in
+    its order, whatever its status) and a column per metric of COMPARED, each cell the metric's
+    values per DOF from metrics.json; then the figures. Comparison(metrics, figures).build(),
+    `figures` the base names of the files in DIR/figures."""
+
+    # The metrics compared, in the table's order: tracking, convergence, estimation, effort.
+    COMPARED = ["tracking_rms", "tracking_max", "convergence_time", "velocity_estimate_rms",
+                "observer_convergence_time", "tau_total_variation"]
+
+    def __init__(self, metrics, figures):
+        self.m = metrics
+        self.figures = figures
+
+    def values(self, name, key):
+        """The metric's values of controller `name` joined by " / ", "—" if it has none (a run
+        that did not complete has no metrics)."""
+        c = self.m.data["controllers"][name]
+        v = c.get(key) if isinstance(c, dict) else None
+        if isinstance(v, dict):
+            return " / ".join(fmt(x) for x in v.values())
+        return fmt(v)
+
+    def components(self, key):
+        """The components of a per-DOF metric as the header names them: x / y / z / ψ."""
+        e = (self.m.schema or {}).get(key)
+        subs = e["components"] if e else (NU if key == "velocity_estimate_rms" else DOF)
+        return " / ".join(AXIS_LABEL.get(a, a) for a in subs)
+
+    def status(self, name):
+        c = self.m.data["controllers"][name]
+        status = c.get("status", "—") if isinstance(c, dict) else "—"
+        return status if status == "ok" else f"**{status}**"
+
+    def build(self):
+        m = self.m
+        names = list(m.data["controllers"])
+        header = ["controller", "status"] + [f"{metric_label(m, k)} {self.components(k)}"
+                                              for k in self.COMPARED]
+        rows = [[f"`{n}`", self.status(n)] + [self.values(n, k) for k in self.COMPARED]
+                for n in names]
+        described = []
+        for k in self.COMPARED:
+            e = (m.schema or {}).get(k)
+            if e and e.get("description"):
+                described.append(f"- {metric_label(m, k)}: {e['description']}")
+        listed = ", ".join(f"`{n}`" for n in names)
+        out = [f"# Comparison of {listed}",
+               "Written by `rovsmc_plot.py --compare` from `metrics.json` and `<controller>.csv` "
+               f"(generator: `{m.data.get('generator', '—')}`). Scenario: "
+               f"`{m.data.get('scenario', '—')}`.",
+               settings_table(m),
+               "## Metrics",
+               "All values from `metrics.json`, 4 significant digits, per DOF in the order of the "
+               "column's heading (— : null, e.g. never within the band, or no value); \"after "
+               f"settling\" means t ≥ {fmt(m.settling)} s. The other metrics of each run "
+               "(thrust variation, control energy, saturation, final gains) are in "
+               "`metrics.json`.",
+               table(header, rows),
+               "\n".join(described),
+               "## Figures",
+               "Every controller's curves overlaid, in the colours and styles of the legends."]
+        for f in self.figures:
+            out.append(f"![{f}](figures/{f}.png)")
+        return "\n\n".join(part for part in out if part) + "\n"
