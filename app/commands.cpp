@@ -25,11 +25,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The scenario of `source`, its sanity warnings not printed.
+Scenario parse(const ScenarioSource& source) {
+  const WorkLimits limits = source.force ? WorkLimits::none() : WorkLimits{};
+  return source.file.empty() ? default_scenario_with(source.overrides, limits)
+                             : load_scenario(source.file, source.overrides, limits);
+}
+
 // The scenario of `source`; its sanity warnings are printed on stderr (the run goes on).
 Scenario load(const ScenarioSource& source) {
-  const WorkLimits limits = source.force ? WorkLimits::none() : WorkLimits{};
-  Scenario s = source.file.empty() ? default_scenario_with(source.overrides, limits)
-                                   : load_scenario(source.file, source.overrides, limits);
+  Scenario s = parse(source);
   for (const ScenarioWarning& w : s.warnings) warning(w.text());
   return s;
 }
@@ -59,6 +64,61 @@ std::vector<const NamedController*> select(const Scenario& scenario,
     if (!repeated) out.push_back(c);
   }
   return out;
+}
+
+// `rovsmc compare`'s scenario: `source` with, for each of `names` that is not a controller of
+// the scenario but a preset's name, the override `controllers.NAME={}` (the reader gives a
+// controller named after a preset that preset's keys). Throws ScenarioError for fewer than two
+// names, a repeated one, one that is neither, or the open loop (it tracks nothing).
+ScenarioSource with_presets(const ScenarioSource& source, const std::vector<std::string>& names) {
+  if (names.size() < 2) {
+    throw ScenarioError("--controller: " + std::to_string(names.size()) +
+                        (names.size() == 1 ? " controller" : " controllers") +
+                        " given; allowed: at least two (each a controller of the scenario or a "
+                        "preset), each once");
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[i] == names[j]) {
+        throw ScenarioError("--controller " + names[i] +
+                            ": given twice; allowed: each controller once");
+      }
+    }
+  }
+  const std::string open_loop = name(PresetId::open_loop);
+  const Scenario scenario = parse(source);  // load() prints its warnings, once
+  ScenarioSource out = source;
+  for (const std::string& n : names) {
+    if (scenario.find(n) != nullptr) continue;
+    if (n != open_loop && preset(n)) {
+      out.overrides.push_back("controllers." + n + "={}");
+      continue;
+    }
+    std::vector<std::string> known;
+    for (const NamedController& c : scenario.controllers) known.push_back(c.name);
+    for (const Named<PresetId>& p : kPresetNames) {
+      if (p.value != PresetId::open_loop && scenario.find(p.name) == nullptr) {
+        known.emplace_back(p.name);
+      }
+    }
+    throw ScenarioError("--controller " + n + ": " +
+                        (n == open_loop
+                             ? std::string("the open loop tracks nothing (no estimator, no law)")
+                             : "neither a controller of " + source_name(source) + " nor a preset") +
+                        did_you_mean(n, known));
+  }
+  return out;
+}
+
+// Refuses an open-loop controller of the scenario: a comparison is of closed loops.
+void refuse_open_loop(const std::vector<const NamedController*>& controllers) {
+  for (const NamedController* c : controllers) {
+    if (c->parameters.open_loop.enabled) {
+      throw ScenarioError("--controller " + c->name +
+                          ": an open-loop controller (preset: open_loop) tracks nothing; "
+                          "allowed: closed-loop controllers (an estimator and a law)");
+    }
+  }
 }
 
 // The paper's three controllers, antsmc, ntsmc and smc, in that order; a scenario without one of
@@ -160,9 +220,12 @@ int interrupted_status(const std::string& metrics_path) {
   return interrupted_exit_status();
 }
 
-int figures(const std::string& dir, bool figures_only, bool quiet) {
+// The plot script on DIR: `rovsmc paper`'s or `rovsmc run`'s figures, or with `compare` those
+// of `rovsmc compare`.
+int figures(const std::string& dir, bool figures_only, bool compare, bool quiet) {
   std::vector<std::string> args{dir};
   if (figures_only) args.emplace_back("--figures-only");
+  if (compare) args.emplace_back("--compare");
   if (quiet) args.emplace_back("--quiet");
   // The script reports its own errors; its status 2 is bad input (a missing or malformed
   // file, or numpy/matplotlib missing), anything else an output failure.
@@ -174,6 +237,64 @@ int figures(const std::string& dir, bool figures_only, bool quiet) {
           "; the figures need Debian's python3 with python3-matplotlib (scripts/install-deps)");
   }
   return status == 2 ? kExitBadInput : kExitOutputError;
+}
+
+// `rovsmc run` and `rovsmc compare`: simulates `controllers` one after the other into
+// DIR/NAME.csv and writes DIR/metrics.json. Returns the exit status (kExitOk when every run
+// completed).
+int run_and_write(const Scenario& scenario, const std::vector<const NamedController*>& controllers,
+                  const fs::path& dir, const std::string& source, bool quiet) {
+  if (!make_directory(dir)) return kExitOutputError;
+
+  install_interrupt_handlers();
+  std::vector<RunRecord> records;
+  std::string metrics_path;
+  try {
+    for (std::size_t i = 0; i < controllers.size() && !interrupted(); ++i) {
+      const NamedController& c = *controllers[i];
+      const std::string label =
+          "[" + std::to_string(i + 1) + "/" + std::to_string(controllers.size()) + "] " + c.name;
+      records.push_back(run_one(scenario, c.name, c.parameters, c.sampling,
+                                (dir / (c.name + ".csv")).string(), label, quiet));
+    }
+    metrics_path = write_metrics(dir, metrics_json(records, scenario.simulation, source,
+                                                   std::nullopt, scenario.loop.thrusters));
+    if (!quiet && !interrupted()) std::printf("wrote %s\n", metrics_path.c_str());
+  } catch (const OutputError& e) {
+    error(e.what());
+    return kExitOutputError;
+  }
+  if (interrupted()) return interrupted_status(metrics_path);
+  return all_ok(records) ? kExitOk : kExitNumericalFailure;
+}
+
+// `rovsmc paper` and `rovsmc compare` after their runs: DIR/figures and DIR/report.md, or with
+// `no_plots` a note of what was written (`data`: the CSVs) and how to draw them later.
+int draw_report(const fs::path& dir, const std::string& data, bool compare, bool no_plots,
+                bool quiet) {
+  const std::string metrics = (dir / "metrics.json").string();
+  if (no_plots) {
+    if (!quiet) {
+      std::printf("wrote %s and %s (no figures: rovsmc plot%s %s draws them)\n", data.c_str(),
+                  metrics.c_str(), compare ? " --compare" : "", dir.string().c_str());
+    }
+    return kExitOk;
+  }
+  std::fflush(stdout);  // what the runs wrote before what the script writes, in a pipe too
+  const int status = figures(dir.string(), false, compare, quiet);
+  if (interrupted()) {
+    // The simulations and metrics.json are complete; the figures script was stopped too (it
+    // shares the terminal's process group) or finished.
+    error(std::string("interrupted by ") + interrupt_name() + " while drawing the figures; " +
+          data + " and metrics.json are complete, redraw with `rovsmc plot" +
+          (compare ? " --compare " : " ") + dir.string() + "`");
+    return interrupted_exit_status();
+  }
+  if (status == kExitOk && !quiet) {
+    std::printf("wrote %s, %s and %s\n", (dir / "report.md").string().c_str(),
+                (dir / "figures").string().c_str(), metrics.c_str());
+  }
+  return status;
 }
 
 }  // namespace
@@ -188,30 +309,30 @@ int run_command(const RunOptions& options) {
     error(e.what());
     return kExitBadInput;
   }
-  const fs::path dir(options.out_dir);
-  if (!make_directory(dir)) return kExitOutputError;
+  return run_and_write(scenario, controllers, fs::path(options.out_dir),
+                       source_name(options.scenario), options.quiet);
+}
 
-  install_interrupt_handlers();
-  std::vector<RunRecord> records;
-  std::string metrics_path;
+int compare_command(const CompareOptions& options) {
+  Scenario scenario;
+  std::vector<const NamedController*> controllers;
   try {
-    for (std::size_t i = 0; i < controllers.size() && !interrupted(); ++i) {
-      const NamedController& c = *controllers[i];
-      const std::string label =
-          "[" + std::to_string(i + 1) + "/" + std::to_string(controllers.size()) + "] " + c.name;
-      records.push_back(run_one(scenario, c.name, c.parameters, c.sampling,
-                                (dir / (c.name + ".csv")).string(), label, options.quiet));
-    }
-    metrics_path =
-        write_metrics(dir, metrics_json(records, scenario.simulation, source_name(options.scenario),
-                                        std::nullopt, scenario.loop.thrusters));
-    if (!options.quiet && !interrupted()) std::printf("wrote %s\n", metrics_path.c_str());
-  } catch (const OutputError& e) {
+    scenario = load(with_presets(options.scenario, options.controllers));
+    controllers = select(scenario, options.controllers);
+    refuse_open_loop(controllers);
+  } catch (const ScenarioError& e) {
     error(e.what());
-    return kExitOutputError;
+    return kExitBadInput;
   }
-  if (interrupted()) return interrupted_status(metrics_path);
-  return all_ok(records) ? kExitOk : kExitNumericalFailure;
+  const fs::path dir(options.out_dir);
+  const int status =
+      run_and_write(scenario, controllers, dir, source_name(options.scenario), options.quiet);
+  if (status != kExitOk) return status;
+  std::string csvs;
+  for (const NamedController* c : controllers) {
+    csvs += (csvs.empty() ? "" : ", ") + (dir / (c->name + ".csv")).string();
+  }
+  return draw_report(dir, csvs, true, options.no_plots, options.quiet);
 }
 
 int paper_command(const PaperOptions& options) {
@@ -262,26 +383,7 @@ int paper_command(const PaperOptions& options) {
   }
   if (interrupted()) return interrupted_status(metrics_path);
   if (!all_ok(records)) return kExitNumericalFailure;
-  if (options.no_plots) {
-    if (!options.quiet) {
-      std::printf("wrote %s and %s (no figures: rovsmc plot %s draws them)\n",
-                  data.string().c_str(), metrics_path.c_str(), dir.string().c_str());
-    }
-    return kExitOk;
-  }
-  const int status = figures(dir.string(), false, options.quiet);
-  if (interrupted()) {
-    // The simulations and metrics.json are complete; the figures script was stopped too (it
-    // shares the terminal's process group) or finished.
-    error(std::string("interrupted by ") + interrupt_name() + " while drawing the figures; " +
-          "data/ and metrics.json are complete, redraw with `rovsmc plot " + dir.string() + "`");
-    return interrupted_exit_status();
-  }
-  if (status == kExitOk && !options.quiet) {
-    std::printf("wrote %s, %s and %s\n", (dir / "report.md").string().c_str(),
-                (dir / "figures").string().c_str(), (dir / "metrics.json").string().c_str());
-  }
-  return status;
+  return draw_report(dir, data.string(), false, options.no_plots, options.quiet);
 }
 
 int plot_command(const PlotOptions& options) {
@@ -293,7 +395,7 @@ int plot_command(const PlotOptions& options) {
           options.dir + "` or `rovsmc run --out " + options.dir + "` first");
     return kExitBadInput;
   }
-  return figures(options.dir, options.figures_only, options.quiet);
+  return figures(options.dir, options.figures_only, options.compare, options.quiet);
 }
 
 int scenario_command(const ScenarioSource& source) {

@@ -35,9 +35,21 @@ struct PaperOptions {
   bool quiet = false;
 };
 
+/// `rovsmc compare`: two or more controllers of one scenario side by side.
+struct CompareOptions {
+  ScenarioSource scenario;
+  /// Each a controller of the scenario or, when it has none of that name, the preset of that
+  /// name (added as `--set controllers.NAME.preset=NAME`); at least two, each once.
+  std::vector<std::string> controllers;
+  std::string out_dir = "results/compare";
+  bool no_plots = false;  ///< CSVs and metrics.json only: no figures, no report.md
+  bool quiet = false;
+};
+
 struct PlotOptions {
   std::string dir;
   bool figures_only = false;
+  bool compare = false;  ///< the figures and report.md of `rovsmc compare` (a run output)
   bool quiet = false;
 };
 
@@ -49,6 +61,7 @@ struct VehicleOptions {
 
 int run_command(const RunOptions& options);
 int paper_command(const PaperOptions& options);
+int compare_command(const CompareOptions& options);
 int plot_command(const PlotOptions& options);
 int scenario_command(const ScenarioSource& source);
 int check_command(const ScenarioSource& source);

@@ -35,6 +35,17 @@ void add_scenario_options(CLI::App& command, rovsmc::cli::ScenarioSource& source
   add_force_option(command, source);
 }
 
+// --out, --no-plots and --quiet of a command that writes `data` and metrics.json, then draws the
+// figures and report.md (`redraw` draws them later).
+void add_report_options(CLI::App& command, std::string& out_dir, bool& no_plots, bool& quiet,
+                        const std::string& data, const std::string& redraw) {
+  command.add_option("--out", out_dir, "Output directory")->capture_default_str();
+  command.add_flag("--no-plots", no_plots,
+                   "Write " + data + " and metrics.json only (no figures, no report.md; draw " +
+                       "them later with `" + redraw + "`)");
+  command.add_flag("--quiet,-q", quiet, "Print nothing on success");
+}
+
 // `rovsmc fly`: CLI11 would only say that a subcommand is required. Name the word, suggest the
 // closest command and list them all.
 bool refuse_unknown_command(const CLI::App& app, int argc, char** argv) {
@@ -127,6 +138,7 @@ int usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** 
 struct Commands {
   rovsmc::cli::RunOptions run;
   rovsmc::cli::PaperOptions paper;
+  rovsmc::cli::CompareOptions compare;
   rovsmc::cli::PlotOptions plot;
   rovsmc::cli::ScenarioSource show;
   bool keys = false;
@@ -137,6 +149,7 @@ struct Commands {
   rovsmc::cli::TuneCommandOptions tune;
   CLI::App* run_cmd = nullptr;
   CLI::App* paper_cmd = nullptr;
+  CLI::App* compare_cmd = nullptr;
   CLI::App* plot_cmd = nullptr;
   CLI::App* scenario_cmd = nullptr;
   CLI::App* check_cmd = nullptr;
@@ -162,24 +175,47 @@ void add_simulation_commands(CLI::App& app, Commands& c) {
       "DIR/data/*.csv, DIR/metrics.json, DIR/figures/fig03..fig19 (PNG, SVG; another vehicle: "
       "thrusters_RUN per run in place of the paper's thruster figures), DIR/report.md");
   add_scenario_options(*c.paper_cmd, c.paper.scenario);
-  c.paper_cmd->add_option("--out", c.paper.out_dir, "Output directory")->capture_default_str();
   c.paper_cmd
       ->add_option("--boundary-layer", c.paper.boundary_layer,
                    "Delta of eq. (65) for the second set of runs")
       ->capture_default_str();
-  c.paper_cmd->add_flag("--no-plots", c.paper.no_plots,
-                        "Write data/ and metrics.json only (no figures, no report.md; draw them "
-                        "later with `rovsmc plot DIR`)");
-  c.paper_cmd->add_flag("--quiet,-q", c.paper.quiet, "Print nothing on success");
+  add_report_options(*c.paper_cmd, c.paper.out_dir, c.paper.no_plots, c.paper.quiet, "data/",
+                     "rovsmc plot DIR");
 
   c.plot_cmd = app.add_subcommand(
       "plot",
       "Redraw the figures and report.md of `rovsmc paper` from its CSVs, or draw the figures "
-      "of each run of `rovsmc run` (DIR/figures), no simulation");
-  c.plot_cmd->add_option("DIR", c.plot.dir, "Output directory of `rovsmc paper` or `rovsmc run`")
+      "of each run of `rovsmc run` (DIR/figures), or with --compare those and report.md of "
+      "`rovsmc compare`, no simulation");
+  c.plot_cmd
+      ->add_option("DIR", c.plot.dir,
+                   "Output directory of `rovsmc paper`, `rovsmc run` or `rovsmc compare`")
       ->required();
   c.plot_cmd->add_flag("--figures-only", c.plot.figures_only, "Do not rewrite report.md");
+  c.plot_cmd->add_flag("--compare", c.plot.compare,
+                       "DIR is the output of `rovsmc compare` (or `rovsmc run`): draw its "
+                       "comparison figures and report.md");
   c.plot_cmd->add_flag("--quiet,-q", c.plot.quiet, "Print nothing on success");
+
+  c.compare_cmd = app.add_subcommand(
+      "compare",
+      "Compare controllers on one scenario: DIR/NAME.csv per controller, DIR/metrics.json, "
+      "DIR/figures (tracking, estimate errors and thrusters of all of them) and DIR/report.md "
+      "(one table of tracking, convergence, estimation and effort)");
+  add_scenario_options(*c.compare_cmd, c.compare.scenario);
+  std::string presets;
+  for (const auto& p : rovsmc::kPresetNames) {
+    if (p.value != rovsmc::PresetId::open_loop) {
+      presets += (presets.empty() ? "" : ", ") + std::string(p.name);
+    }
+  }
+  c.compare_cmd->add_option(
+      "--controller", c.compare.controllers,
+      "Controller to compare (repeatable, at least two, each once): one of the "
+      "scenario's, or a preset (" +
+          presets + ") the scenario does not have");
+  add_report_options(*c.compare_cmd, c.compare.out_dir, c.compare.no_plots, c.compare.quiet,
+                     "the CSVs", "rovsmc plot --compare DIR");
 }
 
 void add_scenario_commands(CLI::App& app, Commands& c) {
@@ -257,6 +293,7 @@ int dispatch(const Commands& c) {
   using namespace rovsmc::cli;
   if (*c.run_cmd) return run_command(c.run);
   if (*c.paper_cmd) return paper_command(c.paper);
+  if (*c.compare_cmd) return compare_command(c.compare);
   if (*c.plot_cmd) return plot_command(c.plot);
   if (*c.scenario_cmd && c.keys) return (std::cout << rovsmc::scenario_keys_markdown(), kExitOk);
   if (*c.scenario_cmd) return scenario_command(c.show);
