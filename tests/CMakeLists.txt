@@ -81,7 +81,7 @@ set_tests_properties(boundary_layer_floor PROPERTIES LABELS claims)
 # The command-line contract: exit codes, messages, files.
 if(ROVSMC_BUILD_APPS)
   add_executable(rovsmc_cli_tests test_cli.cpp test_reliability_cli.cpp test_golden.cpp
-    test_vehicle_cli.cpp)
+    test_vehicle_cli.cpp test_compare_cli.cpp)
   target_link_libraries(rovsmc_cli_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options
     nlohmann_json::nlohmann_json)
   # What the golden files' last bits depend on (tests/golden/BUILD): the compiler (family and
@@ -118,6 +118,11 @@ if(ROVSMC_BUILD_APPS)
     COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_claims.py
             $<TARGET_FILE:rovsmc_cli> ${PROJECT_SOURCE_DIR}/python/rovsmc_plot.py)
   set_tests_properties(paper_claims PROPERTIES LABELS claims TIMEOUT 600)
+  # `rovsmc compare` and `rovsmc plot --compare`: the comparison's figures and report.md.
+  add_test(NAME compare_command
+    COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_compare.py
+            $<TARGET_FILE:rovsmc_cli>)
+  set_tests_properties(compare_command PROPERTIES LABELS "paper;python" TIMEOUT 300)
 endif()
 
 # `rovsmc study`: determinism across threads, shards and MPI ranks; merge; SIGINT; exit codes.

@@ -1,15 +1,17 @@
 // Helpers shared by the tests that drive the rovsmc executable: run a command, read a file,
-// make a fresh temporary directory, write a file.
+// make a fresh temporary directory, list one, write a file.
 #pragma once
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace rovsmc::test {
 
@@ -50,6 +52,17 @@ inline std::filesystem::path fresh_dir(const std::string& prefix, const std::str
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// The names of the files in `dir`, sorted; none when it is not a directory.
+inline std::vector<std::string> listing(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  if (!std::filesystem::is_directory(dir)) return names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 /// Writes `text` to dir/name (bytes as given) and returns the path.

@@ -15,6 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using rovsmc::test::listing;
 using rovsmc::test::read;
 using rovsmc::test::Result;
 using rovsmc::test::rovsmc;
@@ -29,13 +30,6 @@ std::vector<std::string> lines(const std::string& text) {
   std::stringstream s(text);
   for (std::string line; std::getline(s, line);) out.push_back(line);
   return out;
-}
-
-std::vector<std::string> listing(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 constexpr const char* kHeader =
@@ -255,7 +249,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unknown_command",
                  "",
                  "fly",
-                 {"'fly' is not a rovsmc command", "commands: run, paper, plot, scenario, check"}},
+                 {"'fly' is not a rovsmc command",
+                  "commands: run, paper, plot, compare, scenario, check"}},
         BadInput{"mistyped_command", "", "rnu", {"'rnu' is not", "did you mean 'run'?"}},
         BadInput{"mistyped_command_study", "", "stduy", {"did you mean 'study'?"}}),
     [](const auto& test_info) { return test_info.param.name; });

@@ -19,6 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using rovsmc::test::listing;
 using rovsmc::test::read;
 using rovsmc::test::Result;
 using rovsmc::test::rovsmc;
@@ -26,14 +27,6 @@ using rovsmc::test::write_file;
 
 fs::path fresh_dir(const std::string& name) {
   return rovsmc::test::fresh_dir("rovsmc_reliability_", name);
-}
-
-std::vector<std::string> listing(const fs::path& dir) {
-  std::vector<std::string> names;
-  if (!fs::is_directory(dir)) return names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 void expect_contains(const std::string& text, const std::vector<std::string>& parts) {
