@@ -1,21 +1,25 @@
-# ArduSub's PID (preset pid: the cascade on a Kalman filter) tuned for POLARIS, whose thrusters
-# the Sub defaults do not drive hard enough (docs/baselines.md): the gains that make it track
-# the paper's reference best on the worst of a few vehicles with model error, without chattering.
+# ArduSub's PID (preset pid: the cascade on a Kalman filter) tuned for POLARIS, which the Sub
+# defaults do not hold (docs/baselines.md): ArduSub's output does not know the mass (1 g of
+# acceleration demand is full thrust), and POLARIS's thrust per mass is a small fraction of the
+# BlueROV2's (surge about 1/7, heave 1/30, yaw 1/160), so its loop gains are that much smaller.
 #
 # - Base: scenarios/polaris_pid.yaml (the paper's scenario with the PID beside the paper's
 #   three); the controller tuned is `pid`, starting from the Sub defaults. Runs shortened to
-#   20 s (metrics after 10 s) to keep the tuning to minutes.
+#   30 s (metrics over [10, 30] s, one reference period) to keep the tuning to minutes.
 # - The observer/controller model is fixed at Section IV's nominal model (0.8 x Table I), as in
 #   studies/model_error.yaml (the PID itself uses no model; its Kalman filter does); the plant's
 #   14 mass and damping parameters are each drawn within +-30 % of Table I, the disturbance up
 #   to three times the paper's. 8 vehicles to tune on, 32 other draws held out.
 # - Tuned: the ten gains of the cascade that set its loop gains (position, velocity, the heave
-#   acceleration loop, yaw angle and rate), each on a log scale over about two decades around
-#   the Sub default (a decade below it to a decade and a half above; the velocity and heave
-#   acceleration loops, which POLARIS's small thrust divides, up to about 50x).
-# - Objective: the worst (max over the samples) of the max-DOF tracking RMS; constraint: the
+#   acceleration loop, yaw angle and rate), each on a log scale from a tenth of the Sub default
+#   to 10x it (position_z_p, angle_yaw_p), 30x (position_xy_p), 50x (velocity_xy_i,
+#   velocity_z_p, acceleration_z_i, rate_yaw_i) or 100x (velocity_xy_p, acceleration_z_p,
+#   rate_yaw_p: the loops POLARIS's small thrust divides most).
+# - Objective: the mean over the samples of the tracking RMS summed over the four DOF (a smooth
+#   function of the gains; the max over the DOF stalled BOBYQA at 74 mm); constraint: the
 #   chattering index (max-DOF total variation of tau per second) within the model-error study's
-#   spec, 1000 N/s, on every sample, as a penalty.
+#   spec, 1000 N/s, on every sample, as a penalty. Subplex (robust to a kinked score), 500
+#   evaluations: 141 s of wall time on one thread (117 s of CPU), the machine shared.
 #
 # Run: rovsmc tune tunings/polaris_pid.yaml --threads 1 --out results/tune_polaris_pid
 # docs/baselines.md has the result; scenarios/polaris_pid.yaml's pid_tuned has the tuned gains.
