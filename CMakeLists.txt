@@ -243,7 +243,8 @@ install(DIRECTORY scenarios studies tunings vehicles DESTINATION ${CMAKE_INSTALL
         FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY examples/vehicles DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc/examples
         FILES_MATCHING PATTERN "*.yaml")
-install(PROGRAMS python/rovsmc_plot.py python/rovsmc_study_plot.py python/rovsmc_tune_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc)
+install(PROGRAMS python/rovsmc_plot.py python/rovsmc_study_plot.py python/rovsmc_tune_plot.py
+        python/rovsmc_study_table.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc)
 # The modules the two scripts import from their own directory.
 install(FILES python/rovsmc_data.py python/rovsmc_figures.py python/rovsmc_report.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/rovsmc)
