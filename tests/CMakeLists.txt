@@ -118,6 +118,11 @@ if(ROVSMC_BUILD_APPS)
     COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_claims.py
             $<TARGET_FILE:rovsmc_cli> ${PROJECT_SOURCE_DIR}/python/rovsmc_plot.py)
   set_tests_properties(paper_claims PROPERTIES LABELS claims TIMEOUT 600)
+  # python/rovsmc_study_table.py (the tables of docs/baselines.md from a study's runs.csv).
+  add_test(NAME study_table
+    COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study/test_study_table.py
+            ${PROJECT_SOURCE_DIR}/python/rovsmc_study_table.py)
+  set_tests_properties(study_table PROPERTIES LABELS study TIMEOUT 60)
 endif()
 
 # `rovsmc study`: determinism across threads, shards and MPI ranks; merge; SIGINT; exit codes.
