@@ -17,7 +17,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rovsmc_data as data  # noqa: E402
 
-DOF_COMPONENTS = {"x", "y", "z", "psi", "u", "v", "w", "r"}
+DOF_COMPONENTS = set(data.DOF + data.NU)   # the per-DOF metrics' components
 
 
 def value(path, header, row, column):
