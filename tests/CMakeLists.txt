@@ -128,6 +128,11 @@ if(ROVSMC_BUILD_APPS)
     COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper/test_compare.py
             $<TARGET_FILE:rovsmc_cli>)
   set_tests_properties(compare_command PROPERTIES LABELS "paper;python" TIMEOUT 300)
+  # python/rovsmc_study_table.py (the tables of docs/baselines.md from a study's runs.csv).
+  add_test(NAME study_table
+    COMMAND ${ROVSMC_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study/test_study_table.py
+            ${PROJECT_SOURCE_DIR}/python/rovsmc_study_table.py)
+  set_tests_properties(study_table PROPERTIES LABELS study TIMEOUT 60)
 endif()
 
 # `rovsmc study`: determinism across threads, shards and MPI ranks; merge; SIGINT; exit codes.
