@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "rovsmc/output_file.hpp"
@@ -118,6 +120,18 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink) {
   return simulate(loop, initial, settings, sink, true);
+}
+
+SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
+                          const SimulationSettings& settings, ExternalLaw& law, LogSink* sink) {
+  if (loop.parameters().controller.law_type != LawType::plugin) {
+    throw std::invalid_argument(
+        "simulate with an external law: the loop's controller has law.type " +
+        std::string(name(loop.parameters().controller.law_type)) + ", not plugin");
+  }
+  Measurement measurement(loop, settings.step);
+  detail::CompositionPolicy controller(loop, measurement, initial, settings.step, &law);
+  return detail::simulation_loop(loop, measurement, controller, initial, settings, sink);
 }
 
 namespace detail {

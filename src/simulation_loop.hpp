@@ -215,8 +215,10 @@ class ZeroOrderHoldKernel {
 // each update (their rates zero), so that the metrics and the log see them.
 class CompositionPolicy {
  public:
+  // `external`: the law of a plugin controller given by the caller (simulate with an
+  // ExternalLaw), instead of its library; reset here, and must outlive the run.
   CompositionPolicy(const ClosedLoop& loop, const Measurement& measurement,
-                    const InitialConditions& initial, double step)
+                    const InitialConditions& initial, double step, ExternalLaw* external = nullptr)
       : loop_(loop),
         measurement_(measurement),
         clock_(controller_period(loop.parameters(), step), step),
@@ -227,7 +229,10 @@ class CompositionPolicy {
         sliding_mode_(loop.parameters().controller.estimator == EstimatorType::sliding_mode),
         tsm_(loop.parameters().controller.law_type == LawType::tsm) {
     const ControllerParameters& p = loop.parameters().controller;
-    if (p.law_type == LawType::plugin) {
+    if (p.law_type == LawType::plugin && external != nullptr) {
+      external->reset();
+      controller_.set_plugin(external);
+    } else if (p.law_type == LawType::plugin) {
       // Loaded (dlopen, create) once per run. The scenario's reader has loaded it once already
       // (a broken plugin is a bad input there); one that fails now (the file replaced since)
       // leaves no library: its first update is the fault update_failed.

@@ -77,7 +77,7 @@ class CompositionController {
 
   /// The loaded library of a plugin law (law.type plugin), which must outlive this; without
   /// one, a plugin law's update is the fault update_failed.
-  void set_plugin(PluginController* plugin) noexcept { plugin_ = plugin; }
+  void set_plugin(ExternalLaw* plugin) noexcept { plugin_ = plugin; }
 
   /// One update (see the top of this file).
   const CompositionOutput& update(const CompositionInputs& in) noexcept;
@@ -87,7 +87,7 @@ class CompositionController {
   void plugin_update(const CompositionInputs& in) noexcept;
 
   const OutputFeedbackLaw& controller_;
-  PluginController* plugin_ = nullptr;
+  ExternalLaw* plugin_ = nullptr;
   LevantDifferentiator levant_;
   KalmanEstimator kalman_lo_;
   KalmanEstimator kalman_hi_;

@@ -81,9 +81,21 @@ struct PluginResult {
   const char* message = "";
 };
 
+/// A law outside the library, run by a composition (composition_controller.hpp) once per update:
+/// a plugin's library (PluginController) or a caller's own (a Python callable,
+/// rovsmc.simulate(controller=...)). t, the measured position and the reference in; tau or
+/// thrust commands out, or a fault. Neither function throws.
+class ExternalLaw {
+ public:
+  virtual ~ExternalLaw() = default;
+  virtual void reset() noexcept = 0;
+  virtual PluginResult update(double t, const Vec4& eta,
+                              const SignalSample& reference) noexcept = 0;
+};
+
 /// A loaded plugin and one instance of its controller. Movable, not copyable; destroys the
 /// instance and closes the library when it goes.
-class PluginController {
+class PluginController final : public ExternalLaw {
  public:
   /// dlopen `library` (RTLD_NOW | RTLD_LOCAL, as an absolute path, so no library search path
   /// is consulted), resolve the five functions, check the ABI version, and create an instance
@@ -101,11 +113,11 @@ class PluginController {
   ~PluginController();
 
   /// The instance as after load (rovsmc_plugin_reset).
-  void reset() noexcept;
+  void reset() noexcept override;
 
   /// One control period at time t [s]: the measured position eta (earth NED [m, rad]) and the
   /// reference with its two derivatives. No allocation, no exception, no I/O.
-  PluginResult update(double t, const Vec4& eta, const SignalSample& reference) noexcept;
+  PluginResult update(double t, const Vec4& eta, const SignalSample& reference) noexcept override;
 
   /// The library as given to load, made absolute.
   const std::filesystem::path& library() const { return library_; }

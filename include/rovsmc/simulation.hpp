@@ -95,6 +95,14 @@ struct SimulationResult {
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink = nullptr);
 
+/// simulate() of a loop whose controller's law is a plugin (law_type LawType::plugin) with
+/// `law` as that law instead of its library: the caller's own controller (Python's
+/// rovsmc.simulate(controller=callable)), reset first and updated like a plugin. Throws
+/// std::invalid_argument for another law.
+SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
+                          const SimulationSettings& settings, ExternalLaw& law,
+                          LogSink* sink = nullptr);
+
 namespace detail {
 /// simulate() with the right-hand side's general body (RunTime) for every configuration,
 /// where simulate() runs each loop in the body compiled for its configuration()

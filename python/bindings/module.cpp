@@ -237,14 +237,106 @@ py::object make_diverged(const PyRun& run, const SimulationResult& result, doubl
   return error;
 }
 
-PyRun simulate_run(const PyScenario& scenario_in, const std::string& name,
-                   std::optional<double> log_interval, bool check) {
+// A Python controller as a run's law (rovsmc.simulate(scenario, controller=f)): f(t, eta, eta_d,
+// eta_d_dot, eta_d_ddot), or the object's update(...) with the same arguments (float64 arrays
+// of 4), returns tau (4 numbers); its reset(), if any, runs before the run. Called with the GIL
+// (the run releases it). An exception stops the run (the fault update_failed) and is raised
+// again, unchanged, when the run returns (rethrow()); a non-finite tau is the run's numerical
+// fault, as a plugin's.
+class PythonLaw final : public ExternalLaw {
+ public:
+  explicit PythonLaw(const py::object& controller) {
+    update_ =
+        py::hasattr(controller, "update") ? py::object(controller.attr("update")) : controller;
+    if (!PyCallable_Check(update_.ptr())) {
+      throw py::type_error(
+          "rovsmc.simulate: controller is neither a name, a callable f(t, eta, eta_d, "
+          "eta_d_dot, eta_d_ddot) -> tau, nor an object with such an update()");
+    }
+    if (py::hasattr(controller, "reset")) reset_ = controller.attr("reset");
+  }
+  void reset() noexcept override {
+    py::gil_scoped_acquire gil;
+    if (!reset_ || error_) return;
+    try {
+      reset_();
+    } catch (py::error_already_set& e) {
+      error_.emplace(std::move(e));
+    }
+  }
+  PluginResult update(double t, const Vec4& eta, const SignalSample& r) noexcept override {
+    PluginResult out;
+    out.ok = false;
+    out.fault = PluginFault::update_failed;
+    py::gil_scoped_acquire gil;
+    if (error_) return out;
+    try {
+      const auto array = [](const Vec4& v) { return py::array_t<double>(4, v.data()); };
+      const py::object value =
+          update_(t, array(eta), array(r.value), array(r.rate), array(r.acceleration));
+      const auto tau =
+          py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+      if (!tau || tau.ndim() != 1 || tau.shape(0) != 4) {
+        throw py::value_error("rovsmc.simulate: the controller returned " +
+                              std::string(py::str(py::repr(value))) +
+                              "; it returns tau, 4 numbers (X, Y, Z [N], N [N m])");
+      }
+      for (int i = 0; i < 4; ++i) out.tau[i] = tau.at(i);
+      out.ok = out.tau.allFinite();
+      out.fault = out.ok ? PluginFault::none : PluginFault::non_finite_tau;
+      if (!out.ok) out.tau.setZero();
+    } catch (py::error_already_set& e) {
+      error_.emplace(std::move(e));
+    } catch (const std::exception& e) {  // the value_error above, or pybind11's casts
+      PyErr_SetString(PyExc_ValueError, e.what());
+      error_.emplace();  // fetches that error
+    }
+    return out;
+  }
+  // The controller's exception, if it raised one: raised now.
+  void rethrow() {
+    if (!error_) return;
+    error_->restore();
+    error_.reset();
+    throw py::error_already_set();
+  }
+
+ private:
+  py::object update_;
+  py::object reset_;
+  std::optional<py::error_already_set> error_;
+};
+
+PyRun simulate_run(const PyScenario& scenario_in, const py::object& controller_in,
+                   std::optional<double> log_interval, bool check, std::optional<double> rate_hz,
+                   const std::string& python_name) {
+  const bool named = py::isinstance<py::str>(controller_in);
+  const std::string name = named ? controller_in.cast<std::string>() : python_name;
+  std::vector<std::string> overrides;
+  if (log_interval) overrides.push_back("simulation.log_interval=" + format_double(*log_interval));
+  std::optional<PythonLaw> python;
+  if (named && rate_hz) {
+    throw py::value_error(
+        "rovsmc.simulate: rate_hz is for a Python controller; a scenario's "
+        "controller has its own (controllers." +
+        name + ".rate_hz)");
+  }
+  if (!named) {
+    python.emplace(controller_in);
+    // The run's controller: ntsmc's keys (its observer runs beside for the report), the law
+    // the callable, at rate_hz (else every plant step), validated as --set would.
+    if (scenario_in.scenario.find(name) != nullptr) {
+      throw py::value_error("rovsmc.simulate: the scenario has a controller named '" + name +
+                            "' already; give the Python controller another name=");
+    }
+    overrides.push_back("controllers." + name + ".preset=ntsmc");
+    if (rate_hz) overrides.push_back("controllers." + name + ".rate_hz=" + format_double(*rate_hz));
+  }
   const PyScenario scenario =
-      log_interval
-          ? scenario_in.with_overrides({"simulation.log_interval=" + format_double(*log_interval)})
-          : scenario_in;
+      overrides.empty() ? scenario_in : scenario_in.with_overrides(overrides);
   const Scenario& s = scenario.scenario;
-  const NamedController& controller = scenario.controller(name);
+  NamedController controller = scenario.controller(name);
+  if (python) controller.parameters.law_type = LawType::plugin;
   const ClosedLoop loop(s.loop_for(controller));
   const CsvColumns columns = CsvColumns::of(loop.parameters(), s.simulation);
 
@@ -255,8 +347,13 @@ PyRun simulate_run(const PyScenario& scenario_in, const std::string& name,
   run.block = py::array_t<double>({run.columns.size(), capacity});
   std::atomic<bool> stop{false};
   ColumnSink sink(run.block.mutable_data(), capacity, columns, stop);
-  SimulationResult result =
-      run_interruptible([&] { return simulate(loop, s.initial, s.simulation, &sink); }, stop);
+  SimulationResult result = run_interruptible(
+      [&] {
+        return python ? simulate(loop, s.initial, s.simulation, *python, &sink)
+                      : simulate(loop, s.initial, s.simulation, &sink);
+      },
+      stop);
+  if (python) python->rethrow();
   run.rows = sink.rows();
   run.status = result.ok ? "ok" : "diverged";
   run.final_time = result.final_time;
@@ -806,9 +903,15 @@ void define_runs(py::module_& m) {
       });
 
   m.def("simulate", &simulate_run, py::arg("scenario"), py::arg("controller"),
-        py::arg("log_interval") = py::none(), py::arg("check") = true,
+        py::arg("log_interval") = py::none(), py::arg("check") = true, py::kw_only(),
+        py::arg("rate_hz") = py::none(), py::arg("name") = "python",
         "Simulates `controller` (a name in scenario.controllers) on `scenario`, as `rovsmc run` "
-        "does, and returns a Run. `log_interval` [s] replaces simulation.log_interval "
+        "does, and returns a Run. `controller` may instead be your own: a callable f(t, eta, "
+        "eta_d, eta_d_dot, eta_d_ddot) -> tau (float64 arrays of 4 in; 4 numbers out, body X, "
+        "Y, Z [N], N [N m]) or an object with that update() and an optional reset(), run at "
+        "`rate_hz` (default: every plant step) as the law of a controller `name` with ntsmc's "
+        "other keys (docs/python.md); its exception stops the run and is raised. `log_interval` "
+        "[s] replaces simulation.log_interval "
         "(validated like --set). A numerical fault raises SimulationDiverged (with the partial "
         "Run); with check=False the Run is returned with status 'diverged'. The GIL is released "
         "while it runs; Ctrl-C stops it within a fraction of a second (KeyboardInterrupt).");

@@ -1,6 +1,8 @@
 """simulate() against `rovsmc run`: the same numbers in every column, the same CSV bytes, the
 same metrics, for the paper's three controllers and a sampled controller with a sensor."""
 
+import math
+
 import pytest
 
 import rovsmc
@@ -132,3 +134,83 @@ def test_a_plugin_law_runs_when_allowed_and_is_refused_otherwise(tmp_path):
     import pickle  # noqa: PLC0415
     again = pickle.loads(pickle.dumps(scenario))
     assert rovsmc.simulate(again, "pd").metrics == run.metrics
+
+
+# --- a Python controller as the law of a run (docs/python.md, "Your own controller") ----------
+
+class _PD:
+    """The example plugin's law in Python: PD on a finite difference of the measured position,
+    rotated into the body frame."""
+
+    def __init__(self, period):
+        self.period = period
+        self.resets = 0
+
+    def reset(self):
+        self.resets += 1
+        self.last = None
+
+    def update(self, t, eta, eta_d, eta_d_dot, eta_d_ddot):
+        assert eta.shape == eta_d.shape == eta_d_dot.shape == eta_d_ddot.shape == (4,)
+        rate = [0.0] * 4 if self.last is None else [(a - b) / self.period
+                                                    for a, b in zip(eta, self.last)]
+        self.last = list(eta)
+        kp, kd = [20, 20, 20, 5], [10, 10, 10, 2]
+        f = [kp[i] * (eta_d[i] - eta[i]) + kd[i] * (eta_d_dot[i] - rate[i]) for i in range(4)]
+        c, s = math.cos(eta[3]), math.sin(eta[3])
+        return [c * f[0] + s * f[1], -s * f[0] + c * f[1], f[2], f[3]]
+
+
+def test_a_python_controller_is_the_law_of_a_run():
+    scenario = rovsmc.load_scenario(overrides=["simulation.duration=20"])
+    pd = _PD(0.01)
+    run = rovsmc.simulate(scenario, pd, rate_hz=100)
+    assert run.status == "ok" and run.controller == "python"
+    assert pd.resets == 1
+    assert all(run.metrics["tracking_rms"][d] < 0.05 for d in ("x", "y", "z", "psi"))
+    # The same law twice: the same bits (the run is deterministic, the law reset first).
+    again = rovsmc.simulate(scenario, pd, rate_hz=100)
+    assert again.metrics == run.metrics and pd.resets == 2
+    # A plain function, held between updates at 100 Hz: its tau changes only every 50 steps.
+    calls = []
+
+    def hover(t, eta, eta_d, eta_d_dot, eta_d_ddot):
+        calls.append(t)
+        return [0.0, 0.0, 0.0, 0.0]
+
+    held = rovsmc.simulate(scenario, hover, rate_hz=100, name="hover", log_interval=0.001)
+    assert held.controller == "hover" and len(calls) == 2001  # t = 0, 0.01, ..., 20
+    assert calls[:3] == [0.0, 0.01, 0.02]
+
+
+def test_a_python_controllers_errors_are_raised_and_its_nan_is_a_fault():
+    scenario = rovsmc.load_scenario(overrides=["simulation.duration=2",
+                                               "simulation.settling_time=1"])
+
+    def boom(t, *rest):
+        if t >= 0.5:
+            raise RuntimeError("boom at %.2f" % t)
+        return [0, 0, 0, 0]
+
+    with pytest.raises(RuntimeError, match="boom at 0.50"):
+        rovsmc.simulate(scenario, boom, rate_hz=100)
+    with pytest.raises(ValueError, match="returns tau, 4 numbers"):
+        rovsmc.simulate(scenario, lambda *a: [1, 2, 3], rate_hz=100)
+    with pytest.raises(TypeError, match="neither a name, a callable"):
+        rovsmc.simulate(scenario, 42)
+    with pytest.raises(rovsmc.ScenarioError, match="rate_hz"):
+        rovsmc.simulate(scenario, boom, rate_hz=333)
+    with pytest.raises(ValueError, match="another name="):
+        rovsmc.simulate(scenario, boom, name="antsmc")
+    with pytest.raises(ValueError, match="rate_hz is for a Python controller"):
+        rovsmc.simulate(scenario, "antsmc", rate_hz=100)
+
+    def nan(t, *rest):
+        return [float("nan") if t >= 1.0 else 0.0, 0, 0, 0]
+
+    with pytest.raises(rovsmc.SimulationDiverged) as fault:
+        rovsmc.simulate(scenario, nan, rate_hz=100)
+    assert fault.value.state == "controller output"
+    assert fault.value.time == pytest.approx(1.0)
+    run = rovsmc.simulate(scenario, nan, rate_hz=100, check=False)
+    assert run.status == "diverged"
