@@ -16,8 +16,7 @@ SampledControllerParameters kernel_from_scenario(const Scenario& scenario,
                         did_you_mean(name, known));
   }
   if (!c->parameters.paper_composition()) {
-    throw ScenarioError("controllers." + name + ": " +
-                        kernel_composition_refusal(c->parameters));
+    throw ScenarioError("controllers." + name + ": " + kernel_composition_refusal(c->parameters));
   }
   if (!c->sampling.sampled()) {
     throw ScenarioError("controllers." + name +

@@ -227,7 +227,8 @@ class CompositionPolicy {
                     static_cast<double>(clock_.steps_lo()) * step,
                     static_cast<double>(clock_.steps_hi()) * step),
         sliding_mode_(loop.parameters().controller.estimator == EstimatorType::sliding_mode),
-        tsm_(loop.parameters().controller.law_type == LawType::tsm) {
+        tsm_(loop.parameters().controller.law_type == LawType::tsm),
+        pid_(loop.parameters().controller.law_type == LawType::pid) {
     const ControllerParameters& p = loop.parameters().controller;
     if (p.law_type == LawType::plugin && external != nullptr) {
       external->reset();
@@ -273,11 +274,14 @@ class CompositionPolicy {
     in.observer_eta_hat = x.eta_hat();
     in.observer_nu_hat = x.nu_hat();
     in.switching_gain = x.switching_gain();
-    // The IMU's vertical acceleration: the plant's w_dot under the command held until now
-    // (with roll and pitch zero, the earth-z acceleration).
-    ClosedLoopState dx;
-    loop_.plant_derivative(signals, x, held_.command, dx);
-    in.acceleration_z = dx.nu()[2];
+    // pid's IMU vertical acceleration: the plant's w_dot under the command held until now
+    // (with roll and pitch zero, the earth-z acceleration). The other laws read none, and a
+    // law updated every plant step would pay a plant derivative per step for it.
+    if (pid_) {
+      ClosedLoopState dx;
+      loop_.plant_derivative(signals, x, held_.command, dx);
+      in.acceleration_z = dx.nu()[2];
+    }
     const CompositionOutput& r = controller_.update(in);
     if (r.plugin_fault != PluginFault::none) [[unlikely]] {
       fault_ = {t, kControllerOutputFault, static_cast<double>(r.plugin_fault)};
@@ -316,6 +320,7 @@ class CompositionPolicy {
   CompositionController controller_;
   bool sliding_mode_;
   bool tsm_;
+  bool pid_;
   std::int64_t last_update_ = -1;
   ClosedLoopOutputs held_;
   std::optional<PluginController> plugin_;
