@@ -16,6 +16,9 @@ target_link_libraries(rovsmc_vehicle_loop PRIVATE rovsmc::rovsmc rovsmc_build_op
 # A controller plugin (docs/plugins.md): PD with gravity compensation, loaded with dlopen
 # (tests/test_plugin_controller.cpp runs it).
 rovsmc_add_plugin(rovsmc_pd_plugin plugin/pd_plugin.c)
+# The paper's SMC law as a plugin, on the estimator's estimates: with law.update continuous it
+# reproduces the smc controller (docs/plugins.md, "Reproducing smc"; tests/test_plugin_smc.cpp).
+rovsmc_add_plugin(rovsmc_smc_plugin plugin/smc_plugin.c)
 
 if(ROVSMC_BUILD_TESTS)
   add_test(NAME example_c_controller COMMAND rovsmc_c_controller)

@@ -112,29 +112,25 @@ const CompositionOutput& CompositionController::update(const CompositionInputs& 
 }
 
 void CompositionController::plugin_update(const CompositionInputs& in) noexcept {
-  const Thrusters& thrusters = controller_.thrusters();
   out_.sliding_variable.setZero();
   out_.tau_replaced = false;
-  out_.allocation_iterations = 0;
-  out_.allocation_converged = true;
   PluginResult r;
   if (plugin_ != nullptr) {
-    r = plugin_->update(in.t, in.measured.eta, in.reference);
+    ExternalLawInputs law;
+    law.t = in.t;
+    law.eta = in.measured.eta;
+    law.cos_psi = in.measured.cos_psi;
+    law.sin_psi = in.measured.sin_psi;
+    law.eta_hat = out_.eta_hat;
+    law.nu_hat = out_.nu_hat;
+    law.reference = in.reference;
+    r = plugin_->step(law);
   } else {
     r.ok = false;
     r.fault = PluginFault::update_failed;
   }
   out_.plugin_fault = r.fault;
-  if (!r.ok) {
-    out_.tau.setZero();
-    out_.command.setZero();
-  } else if (r.thrust_count > 0) {
-    out_.command = thrusters.clamp(r.thrust);  // its commands, within the limits
-    out_.tau = thrusters.body_force(out_.command);
-  } else {
-    out_.tau = r.tau;
-    controller_.allocate(r.tau, out_);
-  }
+  apply(r, out_);
 }
 
 UpdateClock::UpdateClock(double period, double step) : ratio_(period / step) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "number_text.hpp"
+#include "rovsmc/heading.hpp"
 #include "rovsmc/vehicle.hpp"
 
 namespace rovsmc {
@@ -87,13 +88,16 @@ const char* plugin_fault_text(PluginFault fault) noexcept {
       return "a thrust command is not finite";
     case PluginFault::bad_thrust_count:
       return "thrust_count is neither 0 nor the vehicle's thruster count";
+    case PluginFault::evaluate_failed:
+      return "rovsmc_plugin_evaluate returned an error";
   }
   return "unknown fault";
 }
 
 PluginController PluginController::load(const std::filesystem::path& library,
                                         const std::vector<PluginParameter>& parameters,
-                                        const rovsmc_plugin_vehicle& vehicle, double period) {
+                                        const rovsmc_plugin_vehicle& vehicle, double period,
+                                        PluginUpdate update) {
   // Absolute: a name without a slash would make dlopen search LD_LIBRARY_PATH and the system's
   // directories for a library of that name, not load the file the user named.
   std::error_code error;
@@ -135,6 +139,15 @@ PluginController PluginController::load(const std::filesystem::path& library,
       function_cast<rovsmc_plugin_update_fn>(resolve(guard.handle, path, "rovsmc_plugin_update"));
   controller.destroy_ =
       function_cast<rovsmc_plugin_destroy_fn>(resolve(guard.handle, path, "rovsmc_plugin_destroy"));
+  // The sixth, optional unless the law is to run continuously.
+  dlerror();
+  if (void* evaluate = dlsym(guard.handle, "rovsmc_plugin_evaluate"); evaluate != nullptr) {
+    controller.evaluate_ = function_cast<rovsmc_plugin_evaluate_fn>(evaluate);
+  } else if (update == PluginUpdate::continuous) {
+    fail(path, "missing symbol rovsmc_plugin_evaluate (" + dl_error_text("the symbol is NULL") +
+                   "); law.update continuous calls it in every RK4 stage: define it, or use "
+                   "law.update sampled");
+  }
 
   std::vector<rovsmc_plugin_parameter> c_parameters;
   c_parameters.reserve(parameters.size());
@@ -169,6 +182,7 @@ PluginController::PluginController(PluginController&& other) noexcept
       reset_(std::exchange(other.reset_, nullptr)),
       update_(std::exchange(other.update_, nullptr)),
       destroy_(std::exchange(other.destroy_, nullptr)),
+      evaluate_(std::exchange(other.evaluate_, nullptr)),
       period_(other.period_),
       thruster_count_(other.thruster_count_),
       message_(std::move(other.message_)) {}
@@ -182,6 +196,7 @@ PluginController& PluginController::operator=(PluginController&& other) noexcept
     reset_ = std::exchange(other.reset_, nullptr);
     update_ = std::exchange(other.update_, nullptr);
     destroy_ = std::exchange(other.destroy_, nullptr);
+    evaluate_ = std::exchange(other.evaluate_, nullptr);
     period_ = other.period_;
     thruster_count_ = other.thruster_count_;
     message_ = std::move(other.message_);
@@ -207,18 +222,57 @@ void PluginController::reset() noexcept {
 
 PluginResult PluginController::update(double t, const Vec4& eta,
                                       const SignalSample& reference) noexcept {
+  ExternalLawInputs in;
+  in.t = t;
+  in.eta = eta;
+  const CosSin j = heading_cos_sin(eta[3]);
+  in.cos_psi = j.cos;
+  in.sin_psi = j.sin;
+  in.eta_hat = eta;
+  in.reference = reference;
+  return step(in);
+}
+
+rovsmc_plugin_inputs PluginController::c_inputs(const ExternalLawInputs& in) const noexcept {
   rovsmc_plugin_inputs inputs{};
-  inputs.t = t;
+  inputs.t = in.t;
   inputs.period = period_;
-  copy(eta, inputs.eta);
-  copy(reference.value, inputs.eta_d);
-  copy(reference.rate, inputs.eta_d_dot);
-  copy(reference.acceleration, inputs.eta_d_ddot);
+  copy(in.eta, inputs.eta);
+  inputs.cos_psi = in.cos_psi;
+  inputs.sin_psi = in.sin_psi;
+  copy(in.eta_hat, inputs.eta_hat);
+  copy(in.nu_hat, inputs.nu_hat);
+  copy(in.reference.value, inputs.eta_d);
+  copy(in.reference.rate, inputs.eta_d_dot);
+  copy(in.reference.acceleration, inputs.eta_d_ddot);
+  return inputs;
+}
+
+PluginResult PluginController::step(const ExternalLawInputs& in) noexcept {
+  const rovsmc_plugin_inputs inputs = c_inputs(in);
   rovsmc_plugin_outputs outputs{};
   char* message = message_.get();
   message[0] = '\0';
+  const int code = update_(state_, &inputs, &outputs, message, kPluginMessageSize);
+  return checked(code, outputs, PluginFault::update_failed);
+}
 
+PluginResult PluginController::evaluate(const ExternalLawInputs& in) const noexcept {
+  if (evaluate_ == nullptr) return ExternalLaw::evaluate(in);
+  const rovsmc_plugin_inputs inputs = c_inputs(in);
+  rovsmc_plugin_outputs outputs{};
+  char* message = message_.get();
+  message[0] = '\0';
+  const int code = evaluate_(state_, &inputs, &outputs, message, kPluginMessageSize);
+  return checked(code, outputs, PluginFault::evaluate_failed);
+}
+
+PluginResult PluginController::checked(int code, const rovsmc_plugin_outputs& outputs,
+                                       PluginFault failed) const noexcept {
+  char* message = message_.get();
+  message[kPluginMessageSize - 1] = '\0';
   PluginResult result;
+  result.code = code;
   const auto fault = [&result](PluginFault why) {
     result.ok = false;
     result.fault = why;
@@ -227,11 +281,9 @@ PluginResult PluginController::update(double t, const Vec4& eta,
     result.thrust.setZero();
     return result;
   };
-  result.code = update_(state_, &inputs, &outputs, message, kPluginMessageSize);
-  message[kPluginMessageSize - 1] = '\0';
-  if (result.code != 0) {
+  if (code != 0) {
     result.message = message;
-    return fault(PluginFault::update_failed);
+    return fault(failed);
   }
   for (int i = 0; i < kDof; ++i) result.tau[i] = outputs.tau[i];
   if (outputs.thrust_count == 0) {

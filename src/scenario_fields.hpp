@@ -463,6 +463,12 @@ inline constexpr Field kEstimatorType{
     "the estimator: sliding_mode (SMO/ASMO by gamma2), Levant's differentiator, Kalman, ideal"};
 inline constexpr Field kLawType{"type", "", kLawTypeName,
                                 "the law: tsm (SMC/NTSMC/ANTSMC) or ArduSub's pid"};
+// A plugin law's one key of its own (docs/plugins.md, "Sampled or continuous").
+inline constexpr Rule kPluginUpdateName{[](double) { return true; }, names_text<kPluginUpdates>};
+inline constexpr Field kPluginUpdate{
+    "update", "", kPluginUpdateName,
+    "plugin: sampled (rovsmc_plugin_update once per period, the command held) or continuous "
+    "(rovsmc_plugin_evaluate in every RK4 stage, as the paper's law)"};
 
 // The other parts' lists (estimator_fields.hpp, ardusub_pid_fields.hpp, included at the end).
 template <class A, either<LevantParameters> P>
@@ -485,7 +491,9 @@ void fields(A& a, C& c) {
     s.choice(kLawType, c.law_type);
     variant(s, kLawType, c.law_type, LawType::tsm, [&](auto& v) { fields(v, c.law); });
     variant(s, kLawType, c.law_type, LawType::pid, [&](auto& v) { fields(v, c.pid); });
-    // plugin: no key here; the library and its parameters are the controller's (below).
+    // plugin: its update here; the library and its parameters are the controller's (below).
+    variant(s, kLawType, c.law_type, LawType::plugin,
+            [&](auto& v) { v.choice(kPluginUpdate, c.plugin.update); });
   });
 }
 

@@ -295,7 +295,7 @@ void resolve_plugins(ResolvedScenario& r, const std::string& directory, const Wo
       (void)PluginController::load(
           library, c.parameters.plugin.parameters,
           plugin_vehicle(VehicleModel(nominal_parameters(loop)), thrusters.count()),
-          controller_period(loop, r.scenario.simulation.step));
+          controller_period(loop, r.scenario.simulation.step), c.parameters.plugin.update);
     } catch (const PluginError& e) {
       throw ScenarioError(where + ": " + e.what());
     }

@@ -79,6 +79,8 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
              " (or give every observer and law key)");
   };
   if (base) c.parameters = *base;
+  // A plugin's law key (law.update) is read with its law chosen (read_plugin checks law.type).
+  if (node.find(kPluginLibrary.key) != nullptr) c.parameters.law_type = LawType::plugin;
   FieldReader parameters(*this, node, path, "", base ? nullptr : &no_default);
   fields(parameters, c.parameters);
 
@@ -126,6 +128,22 @@ void Reader::read_plugin(const Tree& node, const std::string& path, ControllerPa
          "law.type plugin (or no law.type) with plugin");
   }
   c.law_type = LawType::plugin;
+  if (c.plugin.update == PluginUpdate::continuous) {
+    const Tree* update = law != nullptr ? law->find(kPluginUpdate.key) : nullptr;
+    const std::string at = join(path, "law." + std::string(kPluginUpdate.key));
+    if (const Tree* rate = node.find(kSamplingRate.key)) {
+      fail(rate->origin, join(path, kSamplingRate.key),
+           "rate_hz is given with law.update continuous (a continuous law has no rate)",
+           "rate_hz with law.update sampled, or no rate_hz");
+    }
+    if (c.estimator != EstimatorType::sliding_mode && c.estimator != EstimatorType::ideal) {
+      fail(update != nullptr ? update->origin : node.origin, at,
+           std::string("law.update continuous runs on an estimator integrated with the plant, "
+                       "and observer.type is ") +
+               name(c.estimator),
+           "observer.type sliding_mode or ideal with law.update continuous");
+    }
+  }
   c.plugin.library = text(*library, library_path, "a path to a shared library");
   if (c.plugin.library.empty()) {
     fail(library->origin, library_path, "an empty path", "a path to a shared library");

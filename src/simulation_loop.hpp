@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "rovsmc/closed_loop.hpp"
@@ -213,6 +215,9 @@ class ZeroOrderHoldKernel {
 // measurement and command, as in the continuous loop) and the tsm law's K (eq. 40, with the
 // held s). The other estimators' estimates are written into the state's eta_hat and nu_hat at
 // each update (their rates zero), so that the metrics and the log see them.
+// A plugin law with law.update continuous is no update: evaluated in every RK4 stage from the
+// stage's state (the paper's loop: its command drives the plant and the paper's observer in the
+// same right-hand side), on sliding_mode's or ideal's estimates.
 class CompositionPolicy {
  public:
   // `external`: the law of a plugin controller given by the caller (simulate with an
@@ -228,8 +233,16 @@ class CompositionPolicy {
                     static_cast<double>(clock_.steps_hi()) * step),
         sliding_mode_(loop.parameters().controller.estimator == EstimatorType::sliding_mode),
         tsm_(loop.parameters().controller.law_type == LawType::tsm),
-        pid_(loop.parameters().controller.law_type == LawType::pid) {
+        pid_(loop.parameters().controller.law_type == LawType::pid),
+        continuous_(loop.parameters().controller.law_type == LawType::plugin &&
+                    loop.parameters().controller.plugin.update == PluginUpdate::continuous) {
     const ControllerParameters& p = loop.parameters().controller;
+    if (continuous_ && !sliding_mode_ && p.estimator != EstimatorType::ideal) {
+      throw std::invalid_argument(
+          std::string("a continuous plugin law runs on an estimator integrated with the plant "
+                      "(sliding_mode or ideal), not ") +
+          name(p.estimator));
+    }
     if (p.law_type == LawType::plugin && external != nullptr) {
       external->reset();
       controller_.set_plugin(external);
@@ -241,7 +254,7 @@ class CompositionPolicy {
         plugin_.emplace(
             PluginController::load(p.plugin.library, p.plugin.parameters,
                                    plugin_vehicle(loop.nominal_model(), loop.thrusters().count()),
-                                   controller_period(loop.parameters(), step)));
+                                   controller_period(loop.parameters(), step), p.plugin.update));
         controller_.set_plugin(&*plugin_);
       } catch (const PluginError&) {
         plugin_.reset();
@@ -260,6 +273,14 @@ class CompositionPolicy {
   }
 
   void sample(std::int64_t k, double t, ClosedLoopState& x) {
+    if (continuous_) {
+      // ideal's estimates at t_k for the log (held over the step, their rates zero).
+      if (!sliding_mode_) {
+        x.eta_hat() = measurement_.position(x);
+        x.nu_hat() = x.nu();
+      }
+      return;
+    }
     if (!clock_.due(k)) return;
     TimeSignals signals;
     loop_.time_signals(t, signals);
@@ -294,6 +315,10 @@ class CompositionPolicy {
   }
   [[gnu::always_inline]] void rhs(const TimeSignals& signals, const ClosedLoopState& x,
                                   ClosedLoopState& dx, ClosedLoopOutputs& out) const {
+    if (continuous_) {
+      continuous_rhs(signals, x, dx, out);
+      return;
+    }
     loop_.plant_derivative(signals, x, held_.command, dx);  // (its controller rates zero)
     if (sliding_mode_) {
       const PositionMeasurement measured =
@@ -307,12 +332,46 @@ class CompositionPolicy {
     }
     held_outputs(held_, signals, out);
   }
-  void final_outputs(const TimeSignals& signals, const ClosedLoopState&,
+  void final_outputs(const TimeSignals& signals, const ClosedLoopState& x,
                      ClosedLoopOutputs& out) const {
+    if (continuous_) {
+      ClosedLoopState dx;
+      continuous_rhs(signals, x, dx, out);
+      return;
+    }
     held_outputs(held_, signals, out);
   }
 
  private:
+  // A continuous plugin law at the stage's state: as ClosedLoop::derivative for the paper's law,
+  // its command driving the plant and the observer (sliding_mode). A fault (the first) is the
+  // run's, found by the loop after the step; its stage runs on zero commands.
+  void continuous_rhs(const TimeSignals& signals, const ClosedLoopState& x, ClosedLoopState& dx,
+                      ClosedLoopOutputs& out) const {
+    const PositionMeasurement measured =
+        measurement_.ideal() ? PositionMeasurement::of(x.eta()) : measurement_.held();
+    ExternalLawInputs in;
+    in.t = signals.time;
+    in.eta = measured.eta;
+    in.cos_psi = measured.cos_psi;
+    in.sin_psi = measured.sin_psi;
+    in.eta_hat = sliding_mode_ ? Vec4(x.eta_hat()) : measured.eta;
+    in.nu_hat = sliding_mode_ ? Vec4(x.nu_hat()) : Vec4(x.nu());
+    in.reference = signals.reference;
+    const PluginFault f = controller_.evaluate_plugin(in, out);
+    if (f != PluginFault::none && !failed()) [[unlikely]] {
+      fault_ = {signals.time, kControllerOutputFault, static_cast<double>(f)};
+    }
+    out.sliding_variable.setZero();
+    out.reference = signals.reference.value;
+    loop_.plant_derivative(signals, x, out.command, dx);
+    if (sliding_mode_) {
+      const OutputFeedbackLaw& c = loop_.controller();
+      c.derivative(x, c.inputs(measured, out.command, out.sliding_variable), dx);
+    }
+    dx.switching_gain().setZero();
+  }
+
   const ClosedLoop& loop_;
   const Measurement& measurement_;
   UpdateClock clock_;
@@ -321,10 +380,11 @@ class CompositionPolicy {
   bool sliding_mode_;
   bool tsm_;
   bool pid_;
+  bool continuous_;
   std::int64_t last_update_ = -1;
   ClosedLoopOutputs held_;
   std::optional<PluginController> plugin_;
-  NumericalFault fault_;
+  mutable NumericalFault fault_;  // a continuous law's stage sets it (rhs is const)
 };
 
 template <class Controller>
@@ -360,24 +420,31 @@ SimulationResult simulation_loop(const ClosedLoop& loop, Measurement& measuremen
     ++stage;
   };
 
-  for (std::int64_t k = 0; k < n; ++k) {
-    const double t = grid.time(k);
-    ClosedLoopState& x = *x_k;
-    measurement.step(k, x);
-    controller.sample(k, t, x);
+  // A plugin's output refused, at an update or (continuous) in a stage of the step from x at t.
+  const auto controller_failed = [&](const ClosedLoopState& x, double t) {
     if constexpr (requires { controller.failed(); }) {
-      if (controller.failed()) [[unlikely]] {  // a plugin's output refused
+      if (controller.failed()) [[unlikely]] {
         result.ok = false;
         result.fault = controller.fault();
         result.final_state = x;
         result.final_time = t;
         result.metrics = metrics.finish(x, t);
-        return result;
+        return true;
       }
     }
+    return false;
+  };
+
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double t = grid.time(k);
+    ClosedLoopState& x = *x_k;
+    measurement.step(k, x);
+    controller.sample(k, t, x);
+    if (controller_failed(x, t)) return result;
     stage_signals.advance_to(k);
     stage = 0;
     rk4_step(rhs, t, h, x, *x_next, k1, k2, k3, k4, scratch);
+    if (controller_failed(x, t)) return result;
     metrics.add(t, x, outputs, h);
     if (sink != nullptr && k % log_every == 0) {
       sink->write({t, &x, &outputs, measurement.logged()});

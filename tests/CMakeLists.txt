@@ -38,6 +38,7 @@ add_executable(rovsmc_unit_tests
   test_plant.cpp
   test_fuzz_inputs.cpp
   test_plugin_controller.cpp
+  test_plugin_smc.cpp
 )
 target_link_libraries(rovsmc_unit_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options
   # yaml-cpp: test_scenario.cpp compares scenarios/paper.yaml with the field lists
@@ -61,13 +62,22 @@ rovsmc_add_plugin(rovsmc_test_plugin_missing_update plugins/broken_plugin.c)
 target_compile_definitions(rovsmc_test_plugin_missing_update PRIVATE ROVSMC_BROKEN_MISSING_UPDATE)
 rovsmc_add_plugin(rovsmc_test_plugin_wrong_abi plugins/broken_plugin.c)
 target_compile_definitions(rovsmc_test_plugin_wrong_abi PRIVATE ROVSMC_BROKEN_WRONG_ABI)
+rovsmc_add_plugin(rovsmc_test_plugin_old_abi plugins/broken_plugin.c)
+target_compile_definitions(rovsmc_test_plugin_old_abi PRIVATE ROVSMC_BROKEN_OLD_ABI)
 rovsmc_add_plugin(rovsmc_test_plugin_faulty plugins/faulty_plugin.c)
-add_dependencies(rovsmc_unit_tests rovsmc_pd_plugin rovsmc_test_plugin_missing_update
-  rovsmc_test_plugin_wrong_abi rovsmc_test_plugin_faulty)
+# The paper's SMC law as a plugin (test_plugin_smc.cpp: it reproduces the smc run).
+if(NOT ROVSMC_BUILD_EXAMPLES)
+  rovsmc_add_plugin(rovsmc_smc_plugin ${PROJECT_SOURCE_DIR}/examples/plugin/smc_plugin.c)
+endif()
+add_dependencies(rovsmc_unit_tests rovsmc_pd_plugin rovsmc_smc_plugin
+  rovsmc_test_plugin_missing_update rovsmc_test_plugin_wrong_abi rovsmc_test_plugin_old_abi
+  rovsmc_test_plugin_faulty)
 target_compile_definitions(rovsmc_unit_tests PRIVATE
   ROVSMC_PD_PLUGIN="$<TARGET_FILE:rovsmc_pd_plugin>"
+  ROVSMC_SMC_PLUGIN="$<TARGET_FILE:rovsmc_smc_plugin>"
   ROVSMC_MISSING_UPDATE_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_missing_update>"
   ROVSMC_WRONG_ABI_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_wrong_abi>"
+  ROVSMC_OLD_ABI_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_old_abi>"
   ROVSMC_FAULTY_PLUGIN="$<TARGET_FILE:rovsmc_test_plugin_faulty>")
 gtest_discover_tests(rovsmc_unit_tests DISCOVERY_TIMEOUT 60)
 

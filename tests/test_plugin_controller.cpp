@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 const fs::path kPd = ROVSMC_PD_PLUGIN;
 const fs::path kMissingUpdate = ROVSMC_MISSING_UPDATE_PLUGIN;
 const fs::path kWrongAbi = ROVSMC_WRONG_ABI_PLUGIN;
+const fs::path kOldAbi = ROVSMC_OLD_ABI_PLUGIN;
 const fs::path kFaulty = ROVSMC_FAULTY_PLUGIN;
 
 constexpr double kPeriod = 0.01;  // [s]
@@ -259,7 +260,29 @@ TEST(PluginController, WrongAbiVersionIsRefusedBeforeCreate) {
   // broken_plugin.c's create writes through NULL: the test would crash if it were called.
   const std::string message = load_error(kWrongAbi, {});
   EXPECT_TRUE(contains(message, kWrongAbi.string()));
-  EXPECT_TRUE(contains(message, "ABI version 2, this rovsmc speaks 1"));
+  EXPECT_TRUE(contains(message, "ABI version 3, this rovsmc speaks 2"));
+}
+
+TEST(PluginController, VersionOneLibraryIsRefusedNamingBothNumbers) {
+  // A library built against ABI 1 (inputs without the estimates): refused before create.
+  const std::string message = load_error(kOldAbi, {});
+  EXPECT_TRUE(contains(message, "plugin " + kOldAbi.string() + ": "));
+  EXPECT_TRUE(contains(message, "ABI version 1, this rovsmc speaks 2 (rebuild the plugin"));
+}
+
+TEST(PluginController, ContinuousNeedsEvaluate) {
+  // The PD example has no rovsmc_plugin_evaluate: sampled it loads, continuous it is refused.
+  EXPECT_FALSE(PluginController::load(kPd, {}, polaris(), 0.01).continuous());
+  try {
+    (void)PluginController::load(kPd, {}, polaris(), 0.01, PluginUpdate::continuous);
+    ADD_FAILURE() << "loaded";
+  } catch (const PluginError& e) {
+    EXPECT_TRUE(contains(e.what(), "plugin " + kPd.string() +
+                                       ": missing symbol "
+                                       "rovsmc_plugin_evaluate"))
+        << e.what();
+    EXPECT_TRUE(contains(e.what(), "law.update continuous")) << e.what();
+  }
 }
 
 TEST(PluginController, MissingFileIsNamed) {

@@ -12,8 +12,10 @@
 //     law:       tsm  tau, s = eqs. (37)-(41) at (eta_hat, nu_hat, psi_m, eta_d, K), K the
 //                     caller's (integrated with the plant: eq. (40) with the held s)
 //                pid  ArduSub's cascade (ardusub_pid.hpp) on y and nu_hat, with dt
-//                plugin  the user's library (plugin_controller.hpp) on t, y and the reference:
-//                     its tau, or its thrust commands (clamped to the limits, not allocated)
+//                plugin  the user's library (plugin_controller.hpp) on t, y, the estimate and
+//                     the reference: its tau, or its thrust commands (clamped to the limits,
+//                     not allocated); law.update continuous: not here, but evaluate_plugin()
+//                     in every RK4 stage (simulation_loop.hpp, CompositionPolicy)
 //     allocation: f_cmd = allocation(tau), OutputFeedbackLaw::allocate (the paper's or WLS)
 //
 // The update allocates nothing, throws nothing and does no I/O. A non-finite tau (an estimator
@@ -82,9 +84,41 @@ class CompositionController {
   /// One update (see the top of this file).
   const CompositionOutput& update(const CompositionInputs& in) noexcept;
 
+  /// A continuous plugin law (law.update continuous) at one instant, its state unchanged: its
+  /// tau allocated, or its commands clamped, into `out` (tau, command, allocation_*; a
+  /// ClosedLoopOutputs or CompositionOutput); on a fault zero and the fault returned.
+  template <class Output>
+  PluginFault evaluate_plugin(const ExternalLawInputs& in, Output& out) const noexcept {
+    PluginResult r;
+    if (plugin_ != nullptr) {
+      r = plugin_->evaluate(in);
+    } else {
+      r.ok = false;
+      r.fault = PluginFault::evaluate_failed;
+    }
+    apply(r, out);
+    return r.fault;
+  }
+
  private:
   // A plugin law: its tau, or its thrust commands (clamped to the limits), or a fault.
   void plugin_update(const CompositionInputs& in) noexcept;
+  // A plugin's result into `out`: tau allocated, commands clamped, or zero on a fault.
+  template <class Output>
+  void apply(const PluginResult& r, Output& out) const noexcept {
+    out.allocation_iterations = 0;
+    out.allocation_converged = true;
+    if (!r.ok) {
+      out.tau.setZero();
+      out.command.setZero();
+    } else if (r.thrust_count > 0) {
+      out.command = controller_.thrusters().clamp(r.thrust);  // its commands, within the limits
+      out.tau = controller_.thrusters().body_force(out.command);
+    } else {
+      out.tau = r.tau;
+      controller_.allocate(r.tau, out);
+    }
+  }
 
   const OutputFeedbackLaw& controller_;
   ExternalLaw* plugin_ = nullptr;

@@ -9,6 +9,14 @@
  *   int  rovsmc_plugin_update(state, &inputs, &outputs, message, size);
  *   void rovsmc_plugin_destroy(state);
  *
+ * and, optionally, a sixth, for a law evaluated continuously (law.update continuous):
+ *
+ *   int  rovsmc_plugin_evaluate(const state, &inputs, &outputs, message, size);
+ *
+ * which the host calls in every right-hand-side evaluation of the closed loop (every RK4 stage,
+ * as the paper's own law runs) instead of update: it must not change the plugin's state (the
+ * host may call it any number of times, at any of a step's stage times, in any order).
+ *
  * The host calls rovsmc_plugin_abi_version() first, before any other function of the plugin,
  * and refuses the library if it does not return the host's ROVSMC_PLUGIN_ABI_VERSION. Then
  * create once per controller instance, update once per control period in time order (every
@@ -22,8 +30,10 @@
  * when the library is loaded ("missing symbol rovsmc_plugin_update"), where a table's NULL
  * entry would be found only by the host's check of each slot. The version function comes
  * first, so a library built against another version of this header is refused before any
- * struct of this header crosses the boundary. A later ABI (2) changes the number and may change
- * the structs; the host then refuses version-1 libraries with a message naming both numbers.
+ * struct of this header crosses the boundary. Version 2 (this one) added the estimator's
+ * estimates and the measured heading's cosine and sine to the inputs, and the optional
+ * rovsmc_plugin_evaluate; the host refuses a version-1 library with a message naming both
+ * numbers (rebuild it against this header).
  *
  * Frames, units and signs (those of rovsmc, docs/model.md):
  *  - earth-fixed NED: x north, y east, z down [m]; psi the heading about z, from north towards
@@ -62,7 +72,7 @@ extern "C" {
 
 /** The version of this interface. The library's rovsmc_plugin_abi_version() returns the value
  * its source was compiled with; the host loads only a library whose version is its own. */
-#define ROVSMC_PLUGIN_ABI_VERSION 1u
+#define ROVSMC_PLUGIN_ABI_VERSION 2u
 
 /** The most thrust commands an update may return (kMaxThrusters in rovsmc/types.hpp). */
 #define ROVSMC_PLUGIN_MAX_THRUSTERS 12
@@ -106,14 +116,29 @@ typedef struct rovsmc_plugin_vehicle {
   int thruster_count;
 } rovsmc_plugin_vehicle;
 
-/** What one update sees. */
+/** What one update (or evaluation) sees. */
 typedef struct rovsmc_plugin_inputs {
-  double t;             /**< time [s] */
-  double period;        /**< the control period [s], > 0: the time to the next update */
-  double eta[4];        /**< the measured position (x, y, z [m], psi [rad]), earth NED */
-  double eta_d[4];      /**< the reference position, same frame and units */
-  double eta_d_dot[4];  /**< its first time derivative [m/s, rad/s] */
-  double eta_d_ddot[4]; /**< its second time derivative [m/s^2, rad/s^2] */
+  double t;      /**< time [s] (an evaluation: the RK4 stage's time) */
+  double period; /**< the control period [s], > 0: the time to the next update (continuous:
+                    the plant's step) */
+  double eta[4]; /**< the measured position (x, y, z [m], psi [rad]), earth NED */
+  /** cos psi and sin psi of the measured heading eta[3], as the host computes them for its
+   * own law and observer (within about 1 ulp of cos and sin, not libm's bits: use these to
+   * reproduce the host's law bit for bit). J(psi) of the header's top is [[cos_psi, -sin_psi],
+   * [sin_psi, cos_psi]]. */
+  double cos_psi;
+  double sin_psi;
+  /** The estimator's (controllers.NAME.observer.type) position estimate (x, y, z [m],
+   * psi [rad]), earth NED: sliding_mode's eta_hat (integrated with the plant), levant's z0,
+   * kalman's, or with ideal the measured position itself. */
+  double eta_hat[4];
+  /** The estimator's body velocity estimate (u, v, w [m/s], r [rad/s]), body frame:
+   * sliding_mode's nu_hat, levant's earth rate rotated by the measured heading, kalman's, or
+   * with ideal the true velocity (the upper bound). */
+  double nu_hat[4];
+  double eta_d[4];      /**< the reference position, same frame and units as eta */
+  double eta_d_dot[4];  /**< its first time derivative [m/s, rad/s], earth */
+  double eta_d_ddot[4]; /**< its second time derivative [m/s^2, rad/s^2], earth */
 } rovsmc_plugin_inputs;
 
 /** What one update returns. The host zeroes the struct before each update. */
@@ -153,7 +178,18 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_update(void* state, const rovsmc_plugin_i
 /** Free the instance (state as create set it). */
 ROVSMC_PLUGIN_EXPORT void rovsmc_plugin_destroy(void* state);
 
-/** The types of the five functions, for a host that resolves them with dlsym. */
+/** Optional: the law at one instant, for law.update continuous (the host then calls it in every
+ * RK4 stage of the closed loop, from the stage's state, and never calls update). Pure: read
+ * `state` (as create or reset left it), `inputs`, write `outputs` (zeroed by the host); it
+ * must not change anything the next call could see. Return 0, or nonzero with a message (a
+ * numerical fault of the run). A library without it runs sampled only: a continuous request
+ * is refused at load, naming this function. */
+ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_evaluate(const void* state,
+                                                const rovsmc_plugin_inputs* inputs,
+                                                rovsmc_plugin_outputs* outputs, char* message,
+                                                size_t message_size);
+
+/** The types of the six functions, for a host that resolves them with dlsym. */
 typedef unsigned (*rovsmc_plugin_abi_version_fn)(void);
 typedef int (*rovsmc_plugin_create_fn)(const rovsmc_plugin_parameter*, size_t,
                                        const rovsmc_plugin_vehicle*, double, void**, char*, size_t);
@@ -161,6 +197,8 @@ typedef void (*rovsmc_plugin_reset_fn)(void*);
 typedef int (*rovsmc_plugin_update_fn)(void*, const rovsmc_plugin_inputs*, rovsmc_plugin_outputs*,
                                        char*, size_t);
 typedef void (*rovsmc_plugin_destroy_fn)(void*);
+typedef int (*rovsmc_plugin_evaluate_fn)(const void*, const rovsmc_plugin_inputs*,
+                                         rovsmc_plugin_outputs*, char*, size_t);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -3,14 +3,18 @@
  *                                   refuse the library, naming the symbol;
  *   -DROVSMC_BROKEN_WRONG_ABI       built against a future ABI (ROVSMC_PLUGIN_ABI_VERSION + 1):
  *                                   the loader must refuse it before calling anything else, and
- *                                   its create writes through NULL so that a call would crash. */
+ *                                   its create writes through NULL so that a call would crash;
+ *   -DROVSMC_BROKEN_OLD_ABI         the same, as a library of ABI version 1 (no estimates in its
+ *                                   inputs) would say. */
 #include <stddef.h>
 
 #include "rovsmc/rovsmc_plugin.h"
 
 ROVSMC_PLUGIN_EXPORT unsigned rovsmc_plugin_abi_version(void) {
-#ifdef ROVSMC_BROKEN_WRONG_ABI
+#if defined(ROVSMC_BROKEN_WRONG_ABI)
   return ROVSMC_PLUGIN_ABI_VERSION + 1u;
+#elif defined(ROVSMC_BROKEN_OLD_ABI)
+  return 1u;
 #else
   return ROVSMC_PLUGIN_ABI_VERSION;
 #endif
@@ -26,7 +30,7 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_create(const rovsmc_plugin_parameter* par
   (void)period;
   (void)message;
   (void)message_size;
-#ifdef ROVSMC_BROKEN_WRONG_ABI
+#if defined(ROVSMC_BROKEN_WRONG_ABI) || defined(ROVSMC_BROKEN_OLD_ABI)
   *(volatile int*)NULL = 1;
 #endif
   *state = NULL;

@@ -5,7 +5,12 @@
  *   nan_thrust: 1  with thrust_count, the last command is +inf
  *   echo: 1  tau = (period, the vehicle's thruster_count, its restoring g_z, t): what create
  *            and update were given
- * Otherwise tau = (1, 2, 3, 4) times the update's number (1, 2, ...) since create or reset. */
+ *   echo_estimates: 1  tau = (eta_hat x, nu_hat r, cos_psi, sin_psi): the ABI-2 inputs
+ * Otherwise tau = (1, 2, 3, 4) times the update's number (1, 2, ...) since create or reset.
+ * rovsmc_plugin_evaluate (law.update continuous), pure:
+ *   fault_time: T  from t >= T return 7 with the message "failed at t = ..."   (default never)
+ *   nan_time: T    from t >= T tau_x = NaN                                     (default never)
+ *   otherwise tau = 0, or with echo_estimates as update. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +24,9 @@ typedef struct faulty_state {
   int thrust_count;
   int nan_thrust;
   int echo;
+  int echo_estimates;
+  double fault_time;
+  double nan_time;
   double period;
   int vehicle_thrusters;
   double restoring_z;
@@ -38,6 +46,8 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_create(const rovsmc_plugin_parameter* par
   if (s == NULL) return 1;
   s->nan_after = -1;
   s->fail_after = -1;
+  s->fault_time = INFINITY;
+  s->nan_time = INFINITY;
   s->period = period;
   s->vehicle_thrusters = vehicle->thruster_count;
   s->restoring_z = vehicle->restoring[2];
@@ -54,6 +64,12 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_create(const rovsmc_plugin_parameter* par
       s->nan_thrust = value != 0.0;
     } else if (strcmp(name, "echo") == 0) {
       s->echo = value != 0.0;
+    } else if (strcmp(name, "echo_estimates") == 0) {
+      s->echo_estimates = value != 0.0;
+    } else if (strcmp(name, "fault_time") == 0) {
+      s->fault_time = value;
+    } else if (strcmp(name, "nan_time") == 0) {
+      s->nan_time = value;
     } else {
       snprintf(message, message_size, "unknown parameter %s", name);
       free(s);
@@ -78,6 +94,13 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_update(void* state, const rovsmc_plugin_i
     snprintf(message, message_size, "failed at update %ld", s->updates);
     return 7;
   }
+  if (s->echo_estimates) {
+    out->tau[0] = in->eta_hat[0];
+    out->tau[1] = in->nu_hat[3];
+    out->tau[2] = in->cos_psi;
+    out->tau[3] = in->sin_psi;
+    return 0;
+  }
   if (s->echo) {
     out->tau[0] = s->period;
     out->tau[1] = (double)s->vehicle_thrusters;
@@ -92,6 +115,24 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_update(void* state, const rovsmc_plugin_i
     for (i = 0; i < s->thrust_count && i < ROVSMC_PLUGIN_MAX_THRUSTERS; ++i) out->thrust[i] = 1.5;
     if (s->nan_thrust) out->thrust[s->thrust_count - 1] = INFINITY;
   }
+  return 0;
+}
+
+ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_evaluate(const void* state, const rovsmc_plugin_inputs* in,
+                                                rovsmc_plugin_outputs* out, char* message,
+                                                size_t message_size) {
+  const faulty_state* s = (const faulty_state*)state;
+  if (in->t >= s->fault_time) {
+    snprintf(message, message_size, "failed at t = %g", in->t);
+    return 7;
+  }
+  if (s->echo_estimates) {
+    out->tau[0] = in->eta_hat[0];
+    out->tau[1] = in->nu_hat[3];
+    out->tau[2] = in->cos_psi;
+    out->tau[3] = in->sin_psi;
+  }
+  if (in->t >= s->nan_time) out->tau[0] = nan("");
   return 0;
 }
 
