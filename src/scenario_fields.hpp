@@ -467,8 +467,8 @@ inline constexpr Field kLawType{"type", "", kLawTypeName,
 inline constexpr Rule kPluginUpdateName{[](double) { return true; }, names_text<kPluginUpdates>};
 inline constexpr Field kPluginUpdate{
     "update", "", kPluginUpdateName,
-    "plugin: sampled (rovsmc_plugin_update once per period, the command held) or continuous "
-    "(rovsmc_plugin_evaluate in every RK4 stage, as the paper's law)"};
+    "sampled (rovsmc_plugin_update once per period, the command held; the default) or "
+    "continuous (rovsmc_plugin_evaluate in every RK4 stage, as the paper's law)"};
 
 // The other parts' lists (estimator_fields.hpp, ardusub_pid_fields.hpp, included at the end).
 template <class A, either<LevantParameters> P>

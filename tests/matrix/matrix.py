@@ -45,6 +45,13 @@ COMPOSITIONS = {
 PLUGIN = os.environ.get("ROVSMC_PD_PLUGIN", "")
 if PLUGIN:
     COMPOSITIONS["pd_plugin"] = f"plugin: '{PLUGIN}', parameters: {{kp: [20, 20, 20, 5]}}"
+# The paper's SMC law as a plugin (examples/plugin/smc_plugin.c) on the paper's observer: in a
+# continuous row evaluated in every RK4 stage (law.update continuous), in a sampled row at rate_hz.
+SMC_PLUGIN = os.environ.get("ROVSMC_SMC_PLUGIN", "")
+if SMC_PLUGIN:
+    COMPOSITIONS["smc_plugin"] = f"preset: smc, plugin: '{SMC_PLUGIN}'"
+PLUGIN_CONTROLLERS = tuple(n for n in ("pd_plugin", "smc_plugin") if n in COMPOSITIONS)
+PLUGINS = [p for p in (PLUGIN, SMC_PLUGIN) if p]  # every command allows these
 RUN_CONTROLLERS = CONTROLLERS + tuple(COMPOSITIONS)  # every controller of a row's scenario
 DURATION = 0.2  # [s] of every run: long enough for several control periods and sensor samples
 
@@ -70,7 +77,7 @@ class Configuration:
 
     def scenario_yaml(self, plugin=True):
         """The scenario of this configuration (the paper's, with this vehicle and choices);
-        without the plugin controller when `plugin` is false."""
+        without the plugin controllers when `plugin` is false."""
         vehicle = VEHICLES[self.vehicle][0]
         lines = [
             f"# combination matrix: {self.id}",
@@ -87,10 +94,12 @@ class Configuration:
         for name in CONTROLLERS:
             lines.append(f"  {name}: {{rate_hz: {rate}}}" if rate else f"  {name}: {{}}")
         for name, keys in COMPOSITIONS.items():
-            if name == "pd_plugin" and not plugin:
+            if name in PLUGIN_CONTROLLERS and not plugin:
                 continue
             if rate:
                 keys += f", law: {{period: {1 / rate}}}" if name == "pid" else f", rate_hz: {rate}"
+            elif name == "smc_plugin":
+                keys += ", law: {update: continuous}"
             lines.append(f"  {name}: {{{keys}}}")
         return "\n".join(lines) + "\n"
 

@@ -18,12 +18,12 @@ from pathlib import Path
 
 import pytest
 
-from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, PLUGIN, RUN_CONTROLLERS, SAMPLINGS,
-                    VEHICLES, configurations)
+from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, PLUGIN, PLUGIN_CONTROLLERS, PLUGINS,
+                    RUN_CONTROLLERS, SAMPLINGS, VEHICLES, configurations)
 
-# A row's scenario may name the example plugin: every command and load allows it.
-ALLOW = ["--allow-plugin", PLUGIN] if PLUGIN else []
-ALLOW_PY = [PLUGIN] if PLUGIN else []
+# A row's scenario may name the example plugins: every command and load allows them.
+ALLOW = [arg for path in PLUGINS for arg in ("--allow-plugin", path)]
+ALLOW_PY = list(PLUGINS)
 
 CONFIGURATIONS = configurations()
 IDS = [c.id for c in CONFIGURATIONS]
@@ -259,7 +259,7 @@ def test_kernel_and_c_api(config, tmp_path):
                                 capture_output=True, text=True)
         assert result.returncode != 0 and "--allow-plugin" in result.stderr, result.stderr
     scenario = write_scenario(config, tmp_path, plugin=False)
-    for name in (n for n in RUN_CONTROLLERS if n != "pd_plugin"):
+    for name in (n for n in RUN_CONTROLLERS if n not in PLUGIN_CONTROLLERS):
         result = subprocess.run([probe, scenario, name, "40"], capture_output=True, text=True)
         assert result.returncode == 0, result.stderr
         report = json.loads(result.stdout)
