@@ -435,5 +435,32 @@ TEST(RealTime, PluginUpdateDoesNotAllocate) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
+TEST(RealTime, PluginEvaluateDoesNotAllocate) {
+  // The loader's side of a continuous law's stage (rovsmc_plugin_evaluate): the SMC example, and
+  // a plugin whose evaluations fail with a message from t = 0.5 s.
+  const rovsmc_plugin_vehicle vehicle = plugin_vehicle(VehicleModel{}, 5);
+  const PluginController smc =
+      PluginController::load(ROVSMC_SMC_PLUGIN, {}, vehicle, 0.01, PluginUpdate::continuous);
+  const PluginController failing = PluginController::load(
+      ROVSMC_FAULTY_PLUGIN, {{"fault_time", {0.5}}}, vehicle, 0.01, PluginUpdate::continuous);
+  ExternalLawInputs in;
+  in.reference = {Vec4(1.0, 2.0, 3.0, 0.5), Vec4::Zero(), Vec4::Zero()};
+  double sum = 0.0;
+  int faults = 0;
+  AllocationCounter counter;
+  for (int k = 0; k < 100; ++k) {
+    in.t = 0.01 * k;
+    in.eta_hat = Vec4::Constant(0.01 * k);
+    for (const PluginController* plugin : {&smc, &failing}) {
+      const PluginResult r = plugin->evaluate(in);
+      sum += r.tau.sum();
+      faults += r.ok ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(faults, 50);  // t = 0.5 .. 0.99
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
 }  // namespace
 }  // namespace rovsmc

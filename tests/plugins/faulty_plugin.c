@@ -84,6 +84,14 @@ ROVSMC_PLUGIN_EXPORT void rovsmc_plugin_reset(void* state) {
   ((faulty_state*)state)->updates = 0;
 }
 
+/* tau = (eta_hat x, nu_hat r, cos_psi, sin_psi): the ABI-2 inputs, for echo_estimates. */
+static void echo_estimates(const rovsmc_plugin_inputs* in, rovsmc_plugin_outputs* out) {
+  out->tau[0] = in->eta_hat[0];
+  out->tau[1] = in->nu_hat[3];
+  out->tau[2] = in->cos_psi;
+  out->tau[3] = in->sin_psi;
+}
+
 ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_update(void* state, const rovsmc_plugin_inputs* in,
                                               rovsmc_plugin_outputs* out, char* message,
                                               size_t message_size) {
@@ -95,10 +103,7 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_update(void* state, const rovsmc_plugin_i
     return 7;
   }
   if (s->echo_estimates) {
-    out->tau[0] = in->eta_hat[0];
-    out->tau[1] = in->nu_hat[3];
-    out->tau[2] = in->cos_psi;
-    out->tau[3] = in->sin_psi;
+    echo_estimates(in, out);
     return 0;
   }
   if (s->echo) {
@@ -126,12 +131,7 @@ ROVSMC_PLUGIN_EXPORT int rovsmc_plugin_evaluate(const void* state, const rovsmc_
     snprintf(message, message_size, "failed at t = %g", in->t);
     return 7;
   }
-  if (s->echo_estimates) {
-    out->tau[0] = in->eta_hat[0];
-    out->tau[1] = in->nu_hat[3];
-    out->tau[2] = in->cos_psi;
-    out->tau[3] = in->sin_psi;
-  }
+  if (s->echo_estimates) echo_estimates(in, out);
   if (in->t >= s->nan_time) out->tau[0] = nan("");
   return 0;
 }
