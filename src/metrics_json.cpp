@@ -12,9 +12,10 @@ using detail::Field;
 using detail::Json;
 using detail::metric_settings_fields;
 
+// The mode in the words of law.update (kPluginUpdates), the same two ways a controller runs.
 Json sampling_json(const ControllerSampling& sampling, const SimulationSettings& settings) {
-  if (!sampling.sampled()) return {{"mode", "continuous"}};
-  return {{"mode", "sampled"},
+  if (!sampling.sampled()) return {{"mode", name_of(kPluginUpdates, PluginUpdate::continuous)}};
+  return {{"mode", name_of(kPluginUpdates, PluginUpdate::sampled)},
           {"rate_hz", sampling.rate_hz},
           {"substeps", sampling.resolved_substeps(settings.step)},
           {"integrator", name(sampling.integrator)}};
