@@ -243,6 +243,10 @@ class CompositionPolicy {
                       "(sliding_mode or ideal), not ") +
           name(p.estimator));
     }
+    if (continuous_ && external != nullptr && !external->continuous()) {
+      throw std::invalid_argument(
+          "law.update continuous: the external law has no evaluate (it runs sampled only)");
+    }
     if (p.law_type == LawType::plugin && external != nullptr) {
       external->reset();
       controller_.set_plugin(external);
