@@ -10,7 +10,9 @@
  * with T the control period, psi the measured heading and g = (0, 0, W_B - W, 0) the nominal
  * restoring vector, which sits on the left of M nu_dot + C nu + D nu + g = tau: adding it
  * cancels the net buoyancy (holding depth on a buoyant vehicle needs tau_z = +g_z). At the
- * first update after create or reset the rate estimate is zero (no previous sample).
+ * first update after create or reset the rate estimate is zero (no previous sample). (ABI 2 also
+ * passes the estimator's eta_hat and nu_hat; this PD differentiates the measurement itself, and
+ * examples/plugin/smc_plugin.c is a law on the estimates.)
  *
  * Parameters (controllers.NAME.parameters), each optional:
  *   kp: [x, y, z, psi]   N/m, N/m, N/m, N m/rad        default [20, 20, 20, 5]
