@@ -3,9 +3,10 @@
 // paper's `smc` run (issue 25): the paper scenario's full 50-s run of both, every logged sample
 // of eta, nu, eta_hat, nu_hat, tau, the thrust f and the command f_cmd within 1e-9 (absolute;
 // the largest magnitudes in the run are 0.22 (eta, nu and their estimates), 3.2 N (thrust) and
-// 28.4 N (tau), so this is also at most 1e-9 relative to each quantity's scale). The plugin writes the law's arithmetic in the library's order, and the
-// measured run is bit for bit the same (docs/plugins.md, "Reproducing smc"). Also: the ABI-2
-// inputs as the plugin sees them, and a fault in a stage as the run's numerical fault.
+// 28.4 N (tau), so this is also at most 1e-9 relative to each quantity's scale). The plugin writes
+// the law's arithmetic in the library's order, and the measured run is bit for bit the same
+// (docs/plugins.md, "Reproducing smc"). Also: the ABI-2 inputs as the plugin sees them, and a fault
+// in a stage as the run's numerical fault.
 #include <gtest/gtest.h>
 
 #include <algorithm>
