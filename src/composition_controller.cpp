@@ -82,7 +82,7 @@ const CompositionOutput& CompositionController::update(const CompositionInputs& 
 
   // The law's tau.
   Vec4 tau;
-  if (p.law_type == LawType::plugin) {
+  if (external_law(p.law_type)) {
     plugin_update(in);
     return out_;
   }

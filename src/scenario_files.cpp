@@ -265,10 +265,20 @@ void splice_vehicles(Tree& root, std::string_view source, const std::string& dir
   }
 }
 
-// Each plugin law's library made absolute (a file's path relative to `directory`, an
+// A law.type external refused unless the caller supplies it (limits.external_laws). Each
+// plugin law's library made absolute (a file's path relative to `directory`, an
 // override's to the working directory) and checked against the command line's allowed plugins.
 void resolve_plugins(ResolvedScenario& r, const std::string& directory, const WorkLimits& limits) {
   for (NamedController& c : r.scenario.controllers) {
+    if (c.parameters.law_type == LawType::external && !limits.external_laws) {
+      const std::string key = "controllers." + c.name + ".law.type";
+      const auto at = r.origins.find(key);
+      throw ScenarioError(location(at != r.origins.end() ? at->second : Origin{}, r.source) + ": " +
+                          key +
+                          ": external is a law the host program supplies (Python's "
+                          "rovsmc.simulate, rovsmc.study or rovsmc.tune with controller=...; "
+                          "docs/python.md), and the command line has none; run it from Python");
+    }
     if (c.parameters.law_type != LawType::plugin) continue;
     const std::string key = "controllers." + c.name + "." + std::string(kPluginLibrary.key);
     const auto at = r.origins.find(key);

@@ -30,6 +30,14 @@ bool valid_controller_name(std::string_view name) {
   });
 }
 
+// Whether the controller's node gives law.type external (the host's law).
+bool names_external_law(const Tree& node) {
+  const Tree* law = node.find("law");
+  const Tree* type = law != nullptr ? law->find("type") : nullptr;
+  return type != nullptr && type->kind == Tree::Kind::kScalar &&
+         type->scalar == name(LawType::external);
+}
+
 }  // namespace
 
 std::vector<NamedController> Reader::read_controllers(const Tree& node) {
@@ -67,9 +75,11 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
     base = preset(name_in(*p, join(path, kPresetKey), kPresetKey, "a preset", kPresets));
   } else {
     base = preset(key.name);
-    // A plugin is the whole law: its estimator keys (the observer that runs beside it for the
-    // report) default to ntsmc's.
-    if (!base && node.find(kPluginLibrary.key) != nullptr) base = preset(PresetId::ntsmc);
+    // A plugin (or the host's external law) is the whole law: its estimator keys (the observer
+    // that runs beside it for the report) default to ntsmc's.
+    if (!base && (node.find(kPluginLibrary.key) != nullptr || names_external_law(node))) {
+      base = preset(PresetId::ntsmc);
+    }
   }
   const MissingKey no_default = [&](const std::string& missing) {
     fail(key.origin, path,
@@ -100,15 +110,24 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
 }
 
 // A plugin law: `plugin: LIBRARY` (law.type plugin, given or implied) and its `parameters`, a
-// map of names to a number or a list of numbers. The path is made absolute and checked against
-// the command line's allowed plugins later (scenario_files.cpp, resolve_plugins).
+// map of names to a number or a list of numbers; or the host's (law.type external) with them. The
+// path is made absolute and checked against the command line's allowed plugins later
+// (scenario_files.cpp, resolve_plugins).
 void Reader::read_plugin(const Tree& node, const std::string& path, ControllerParameters& c) {
   const Tree* library = node.find(kPluginLibrary.key);
   const Tree* parameters = node.find(kPluginParameters.key);
   const Tree* law = node.find("law");
   const Tree* type = law != nullptr && law->kind == Tree::Kind::kMap ? law->find("type") : nullptr;
   const std::string library_path = join(path, kPluginLibrary.key);
-  if (library == nullptr) {
+  if (c.law_type == LawType::external) {
+    // The host's law (WorkLimits::external_laws): no library; the parameters as a plugin's.
+    if (library != nullptr) {
+      fail(library->origin, library_path,
+           "law.type external takes no library (the host supplies the law)",
+           "law.type plugin with plugin, or law.type external without");
+    }
+    if (type != nullptr) origins[join(path, "law.type")] = type->origin;
+  } else if (library == nullptr) {
     if (c.law_type == LawType::plugin) {
       fail(type != nullptr ? type->origin : node.origin, library_path,
            "law.type plugin names no library",
@@ -116,21 +135,23 @@ void Reader::read_plugin(const Tree& node, const std::string& path, ControllerPa
     }
     if (parameters != nullptr) {
       fail(parameters->origin, join(path, kPluginParameters.key),
-           "parameters are a plugin's, and no plugin is given", "plugin: PATH with parameters");
+           "parameters are a plugin's or an external law's, and the law is neither",
+           "plugin: PATH, or law.type external, with parameters");
     }
     return;
+  } else {
+    if (type != nullptr && c.law_type != LawType::plugin) {
+      fail(type->origin, join(path, "law.type"),
+           std::string("a plugin is given, and law.type is ") + name(c.law_type),
+           "law.type plugin (or no law.type) with plugin");
+    }
+    c.law_type = LawType::plugin;
+    c.plugin.library = text(*library, library_path, "a path to a shared library");
+    if (c.plugin.library.empty()) {
+      fail(library->origin, library_path, "an empty path", "a path to a shared library");
+    }
+    origins[library_path] = library->origin;
   }
-  if (type != nullptr && c.law_type != LawType::plugin) {
-    fail(type->origin, join(path, "law.type"),
-         std::string("a plugin is given, and law.type is ") + name(c.law_type),
-         "law.type plugin (or no law.type) with plugin");
-  }
-  c.law_type = LawType::plugin;
-  c.plugin.library = text(*library, library_path, "a path to a shared library");
-  if (c.plugin.library.empty()) {
-    fail(library->origin, library_path, "an empty path", "a path to a shared library");
-  }
-  origins[library_path] = library->origin;
   c.plugin.parameters.clear();
   if (parameters == nullptr) return;
   const std::string p = join(path, kPluginParameters.key);

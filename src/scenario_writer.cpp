@@ -128,10 +128,13 @@ class FieldWriter {
     out_ << YAML::EndMap;
   }
 
-  // A plugin law's library and parameters (other controllers: nothing).
+  // A plugin law's library and parameters, an external law's parameters (other controllers:
+  // nothing).
   void plugin(const ControllerParameters& c) {
-    if (c.law_type != LawType::plugin) return;
-    key(kPluginLibrary.key) << YAML::DoubleQuoted << c.plugin.library;
+    if (!external_law(c.law_type)) return;
+    if (c.law_type == LawType::plugin) {
+      key(kPluginLibrary.key) << YAML::DoubleQuoted << c.plugin.library;
+    }
     if (c.plugin.parameters.empty()) return;
     key(kPluginParameters.key) << YAML::BeginMap;
     for (const PluginParameter& p : c.plugin.parameters) {

@@ -93,6 +93,11 @@ using detail::Measurement;
 
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink, bool compiled) {
+  if (loop.parameters().controller.law_type == LawType::external) {
+    throw std::invalid_argument(
+        "simulate: the controller has law.type external, a law the host supplies (Python's "
+        "rovsmc.simulate/study/tune with controller=...), and none is given");
+  }
   Measurement measurement(loop, settings.step);
   if (compiled && loop.configuration().compiled) {
     // The body compiled for the loop's configuration (simulation_loop.hpp), in the translation
@@ -124,10 +129,10 @@ SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initi
 
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, ExternalLaw& law, LogSink* sink) {
-  if (loop.parameters().controller.law_type != LawType::plugin) {
+  if (!external_law(loop.parameters().controller.law_type)) {
     throw std::invalid_argument(
         "simulate with an external law: the loop's controller has law.type " +
-        std::string(name(loop.parameters().controller.law_type)) + ", not plugin");
+        std::string(name(loop.parameters().controller.law_type)) + ", not plugin or external");
   }
   Measurement measurement(loop, settings.step);
   detail::CompositionPolicy controller(loop, measurement, initial, settings.step, &law);

@@ -230,7 +230,7 @@ class CompositionPolicy {
         tsm_(loop.parameters().controller.law_type == LawType::tsm),
         pid_(loop.parameters().controller.law_type == LawType::pid) {
     const ControllerParameters& p = loop.parameters().controller;
-    if (p.law_type == LawType::plugin && external != nullptr) {
+    if (external_law(p.law_type) && external != nullptr) {
       external->reset();
       controller_.set_plugin(external);
     } else if (p.law_type == LawType::plugin) {

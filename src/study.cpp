@@ -52,7 +52,7 @@ class StoppableSink final : public LogSink {
 };
 
 StudyRun run_controller(const Scenario& scenario, const Sample& sample, const std::string& name,
-                        LogSink* sink) {
+                        const ExternalLawFactory* laws, LogSink* sink) {
   StudyRun run;
   run.sample = sample.index;
   run.values = sample.values;
@@ -64,8 +64,7 @@ StudyRun run_controller(const Scenario& scenario, const Sample& sample, const st
     return run;
   }
   try {
-    const ClosedLoop loop(scenario.loop_for(*c));
-    const SimulationResult result = simulate(loop, scenario.initial, scenario.simulation, sink);
+    const SimulationResult result = simulate_controller(scenario, *c, laws, sink);
     if (result.ok) {
       run.metrics = result.metrics;
     } else if (result.interrupted) {
@@ -82,6 +81,24 @@ StudyRun run_controller(const Scenario& scenario, const Sample& sample, const st
   return run;
 }
 }  // namespace
+
+SimulationResult simulate_controller(const Scenario& scenario, const NamedController& controller,
+                                     const ExternalLawFactory* laws, LogSink* sink) {
+  const ClosedLoop loop(scenario.loop_for(controller));
+  if (controller.parameters.law_type != LawType::external) {
+    return simulate(loop, scenario.initial, scenario.simulation, sink);
+  }
+  if (laws == nullptr || !*laws) {
+    throw std::invalid_argument("controller '" + controller.name +
+                                "' has law.type external, and the host supplies no law");
+  }
+  const std::unique_ptr<ExternalLaw> law =
+      (*laws)(controller.name, controller.parameters.plugin.parameters);
+  if (law == nullptr) {
+    throw std::invalid_argument("controller '" + controller.name + "': the host made no law");
+  }
+  return simulate(loop, scenario.initial, scenario.simulation, *law, sink);
+}
 
 std::vector<StudyRun> run_sample(const Study& study, std::int64_t index, StopRequest stop) {
   const Sample sample = draw_sample(study, index);
@@ -116,7 +133,8 @@ std::vector<StudyRun> run_sample(const Study& study, std::int64_t index, StopReq
     if (!runs.empty() && runs.back().status == StudyRun::Status::kInterrupted) {
       runs.push_back({index, sample.values, c, StudyRun::Status::kInterrupted, "not started", {}});
     } else {
-      runs.push_back(run_controller(scenario, sample, c, sink ? &*sink : nullptr));
+      runs.push_back(
+          run_controller(scenario, sample, c, study.external_laws.get(), sink ? &*sink : nullptr));
     }
   }
   return runs;
@@ -156,7 +174,8 @@ bool rerun_with_log(const Study& study, std::int64_t sample, const std::string& 
   const Scenario scenario = sample_scenario(study, drawn);
   CsvLog csv(csv_path, {CsvColumns::of(scenario.loop).thrusters, false});
   StoppableSink sink(&csv, stop);
-  const StudyRun run = run_controller(scenario, drawn, controller, &sink);
+  const StudyRun run =
+      run_controller(scenario, drawn, controller, study.external_laws.get(), &sink);
   if (run.status == StudyRun::Status::kOk) {
     csv.commit();
   } else {

@@ -70,8 +70,8 @@ class KeyFinder {
         a.level(c.name, [&](KeyFinder& b) {
           fields(b, c.parameters);
           fields(b, c.sampling);
-          // A plugin's parameters, by their names: controllers.NAME.parameters.P.
-          if (c.parameters.law_type == LawType::plugin) {
+          // A plugin's (or external law's) parameters, by name: controllers.NAME.parameters.P.
+          if (external_law(c.parameters.law_type)) {
             b.level(kPluginParameters.key, [&](KeyFinder& d) {
               for (const PluginParameter& p : c.parameters.plugin.parameters) {
                 d.leaf(p.name, p.values.size() == 1 ? p.values : std::vector<double>{});

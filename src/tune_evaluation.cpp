@@ -152,8 +152,8 @@ NominalRun run_nominal(const Tuning& tuning, const std::vector<double>& values) 
   NominalRun n;
   try {
     const Scenario s = tuned_scenario(tuning, values);
-    const ClosedLoop loop(s.loop_for(*s.find(tuning.controller)));
-    const SimulationResult r = simulate(loop, s.initial, s.simulation, nullptr);
+    const SimulationResult r = simulate_controller(s, *s.find(tuning.controller),
+                                                   tuning.study.external_laws.get(), nullptr);
     n.ok = r.ok;
     n.metrics = r.metrics;
     if (!r.ok) {

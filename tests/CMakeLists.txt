@@ -81,7 +81,7 @@ set_tests_properties(boundary_layer_floor PROPERTIES LABELS claims)
 # The command-line contract: exit codes, messages, files.
 if(ROVSMC_BUILD_APPS)
   add_executable(rovsmc_cli_tests test_cli.cpp test_reliability_cli.cpp test_golden.cpp
-    test_vehicle_cli.cpp test_plugin_cli.cpp test_compare_cli.cpp)
+    test_vehicle_cli.cpp test_plugin_cli.cpp test_compare_cli.cpp test_external_law_cli.cpp)
   target_link_libraries(rovsmc_cli_tests PRIVATE rovsmc::rovsmc GTest::gtest_main rovsmc_build_options
     nlohmann_json::nlohmann_json)
   # What the golden files' last bits depend on (tests/golden/BUILD): the compiler (family and

@@ -33,13 +33,23 @@ enum class LawType : unsigned char {
   tsm,     ///< the paper's (adaptive) terminal sliding-mode law, eqs. (37)-(41) (control_law.hpp)
   pid,     ///< ArduSub's cascaded PID (ardusub_pid.hpp)
   plugin,  ///< the user's own, a shared library (rovsmc_plugin.h, plugin_controller.hpp)
+  /// the user's own, supplied by the host that runs the scenario (Python's controller=; an
+  /// ExternalLaw); the command line has none and refuses it (WorkLimits::external_laws)
+  external,
 };
 
-inline constexpr std::array<Named<LawType>, 3> kLawTypes{{
+inline constexpr std::array<Named<LawType>, 4> kLawTypes{{
     {"tsm", LawType::tsm},
     {"pid", LawType::pid},
     {"plugin", LawType::plugin},
+    {"external", LawType::external},
 }};
+
+/// Whether the law is an ExternalLaw (a plugin's library or the host's), with the parameters
+/// controllers.NAME.parameters.
+constexpr bool external_law(LawType type) {
+  return type == LawType::plugin || type == LawType::external;
+}
 
 constexpr const char* name(EstimatorType type) {
   return name_of(kEstimatorTypes, type);

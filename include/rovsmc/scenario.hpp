@@ -102,6 +102,9 @@ struct WorkLimits {
   /// scenario that names another is refused, since loading a plugin runs its code and scenario
   /// files travel between people. Compared as canonical paths.
   std::vector<std::string> allowed_plugins;
+  /// Whether the caller supplies the laws of law.type external (Python's controller=); the
+  /// command line does not, and a scenario with one is refused when read.
+  bool external_laws = false;
   /// No limit but the exactness one (2^53 steps), for a run asked for on purpose.
   static WorkLimits none();
 };

@@ -95,10 +95,11 @@ struct SimulationResult {
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, LogSink* sink = nullptr);
 
-/// simulate() of a loop whose controller's law is a plugin (law_type LawType::plugin) with
-/// `law` as that law instead of its library: the caller's own controller (Python's
-/// rovsmc.simulate(controller=callable)), reset first and updated like a plugin. Throws
-/// std::invalid_argument for another law.
+/// simulate() of a loop whose controller's law is a plugin or external (law_type
+/// LawType::plugin, LawType::external) with `law` as that law (instead of the plugin's
+/// library): the caller's own controller (Python's rovsmc.simulate(controller=callable)), reset
+/// first and updated like a plugin. Throws std::invalid_argument for another law. (simulate()
+/// without `law` throws it for an external law.)
 SimulationResult simulate(const ClosedLoop& loop, const InitialConditions& initial,
                           const SimulationSettings& settings, ExternalLaw& law,
                           LogSink* sink = nullptr);

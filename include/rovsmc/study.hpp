@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -18,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rovsmc/plugin_controller.hpp"
 #include "rovsmc/random.hpp"
 #include "rovsmc/scenario.hpp"
 #include "rovsmc/simulation.hpp"
@@ -129,6 +131,19 @@ struct StudyLayout {
   std::vector<std::string> thrusters;  ///< the names of u1..uN, in order
 };
 
+/// The host's laws of the controllers with law.type external (Python's controller=factory): a
+/// new law for one run of controller `controller` with its parameters (controllers.NAME.
+/// parameters). Called on the study's worker threads at the start of each run; may throw (the
+/// run then fails with the message).
+using ExternalLawFactory = std::function<std::unique_ptr<ExternalLaw>(
+    const std::string& controller, const std::vector<PluginParameter>& parameters)>;
+
+/// simulate() of `controller` of `scenario` (without logging but into `sink`, which may be
+/// null); a law.type external one with the law `laws` makes (std::invalid_argument when `laws`
+/// is null or empty).
+SimulationResult simulate_controller(const Scenario& scenario, const NamedController& controller,
+                                     const ExternalLawFactory* laws, LogSink* sink);
+
 struct Study {
   std::string source;     ///< the study file's name as given (prefixes messages)
   std::string text;       ///< the study file's text
@@ -157,6 +172,9 @@ struct Study {
   /// of that key with its thrusters, in value_columns() order. Found at load time: runs.csv's
   /// header is known before any run, the same for every shard, MPI rank and merge.
   std::vector<StudyLayout> layouts;
+  /// The laws of its law.type external controllers (null: none; limits.external_laws is set
+  /// where they are): shared by the copies of the study (with_set).
+  std::shared_ptr<const ExternalLawFactory> external_laws;
 
   /// runs.csv's columns per per-thruster metric: the most thrusters of any layout (1 to
   /// kMaxThrusters); the base's when `layouts` is empty.
