@@ -20,8 +20,10 @@ set_target_properties(rovsmc_python PROPERTIES OUTPUT_NAME rovsmc
 # src/json_documents.hpp: metrics.json and summary.json as values (Run.metrics, Study.summary
 # typed, not read back from their text).
 target_include_directories(rovsmc_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(rovsmc_python PRIVATE rovsmc::rovsmc nlohmann_json::nlohmann_json
-  rovsmc_build_options)
+# rovsmc_tune: rovsmc.tune (static, so position-independent for the module).
+set_target_properties(rovsmc_tune PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(rovsmc_python PRIVATE rovsmc::rovsmc rovsmc_tune
+  nlohmann_json::nlohmann_json rovsmc_build_options)
 # rovsmc.__version__: the project's version, as `rovsmc --version` gives it.
 target_compile_definitions(rovsmc_python PRIVATE ROVSMC_VERSION="${PROJECT_VERSION}")
 # The stubs beside the module, for editors and type checkers.
@@ -52,7 +54,7 @@ if(ROVSMC_BUILD_TESTS AND ROVSMC_BUILD_APPS)
     ROVSMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     MPLBACKEND=Agg)
   # One ctest entry per test file, so that ctest -j runs them side by side.
-  foreach(_test run errors kernel study interrupt plant)
+  foreach(_test run errors kernel study interrupt plant external)
     add_test(NAME python_${_test}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${PROJECT_SOURCE_DIR}/tests/python/test_${_test}.py

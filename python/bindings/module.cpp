@@ -15,6 +15,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -32,6 +34,7 @@
 #include "rovsmc/simulation.hpp"
 #include "rovsmc/study.hpp"
 #include "rovsmc/vehicle_report.hpp"
+#include "tune.hpp"
 
 namespace py = pybind11;
 
@@ -81,7 +84,9 @@ py::object to_python(const detail::Json& j) {
 }
 
 // The exception types the module raises besides the registered ScenarioError and StudyError.
-py::handle g_diverged;  // rovsmc.SimulationDiverged
+py::handle g_diverged;      // rovsmc.SimulationDiverged
+py::handle g_study_error;   // rovsmc.StudyError
+py::handle g_tuning_error;  // rovsmc.TuningError
 
 // ---------------------------------------------------------------------------------------------
 // Scenarios: a parsed Scenario with where it came from, so overrides apply as on the CLI.
@@ -137,6 +142,7 @@ struct PyScenario {
   void parse() {
     WorkLimits limits;
     limits.allowed_plugins = allowed_plugins;
+    limits.external_laws = true;  // rovsmc.simulate(controller=...) supplies them
     if (text) {
       scenario = parse_scenario_in(*text, kTextName, base_dir, overrides, limits);
     } else {
@@ -243,25 +249,79 @@ py::object make_diverged(const PyRun& run, const SimulationResult& result, doubl
 // (the run releases it). An exception stops the run (the fault update_failed) and is raised
 // again, unchanged, when the run returns (rethrow()); a non-finite tau is the run's numerical
 // fault, as a plugin's.
+// The first exception of a study's or a tuning's Python controllers (or their factory), with
+// the controller's name: it stops the work (g_study_stop) and is raised when the work returns.
+struct PythonFailure {
+  std::mutex mutex;
+  std::atomic<bool> failed{false};
+  std::optional<py::error_already_set> error;  // held and destroyed with the GIL
+  std::string controller;
+  std::string what;  // "raised at t = 1.25 s", "could not be made: the factory raised"
+  std::atomic<bool>* stop = nullptr;
+  // Keeps `e` if it is the first; the GIL held.
+  void record(py::error_already_set&& e, const std::string& name, std::string when) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!error) {
+        error.emplace(std::move(e));
+        controller = name;
+        what = std::move(when);
+        failed.store(true);
+      }
+    }
+    if (stop != nullptr) stop->store(true, std::memory_order_relaxed);
+  }
+  // The error, raised as `type` ("rovsmc.study: ... the Python controller 'pd' raised at t = 1
+  // s: ZeroDivisionError: division by zero") from the controller's own exception, which a
+  // KeyboardInterrupt is raised as.
+  [[noreturn]] void raise(py::handle type, const std::string& call) {
+    py::error_already_set e = std::move(*error);
+    error.reset();
+    if (e.matches(PyExc_KeyboardInterrupt)) throw std::move(e);
+    const std::string message = call + ": the Python controller '" + controller + "' " + what +
+                                ": " + py::str(e.type().attr("__name__")).cast<std::string>() +
+                                ": " + std::string(py::str(e.value()));
+    e.restore();
+    py::raise_from(type.ptr(), message.c_str());
+    throw py::error_already_set();
+  }
+};
+
 class PythonLaw final : public ExternalLaw {
  public:
-  explicit PythonLaw(const py::object& controller) {
+  // `failure`, `name`: a study's (the error is recorded there as well, and stops the study).
+  explicit PythonLaw(const py::object& controller, PythonFailure* failure = nullptr,
+                     std::string name = {})
+      : failure_(failure), name_(std::move(name)) {
     update_ =
         py::hasattr(controller, "update") ? py::object(controller.attr("update")) : controller;
     if (!PyCallable_Check(update_.ptr())) {
-      throw py::type_error(
-          "rovsmc.simulate: controller is neither a name, a callable f(t, eta, eta_d, "
-          "eta_d_dot, eta_d_ddot) -> tau, nor an object with such an update()");
+      const char* law = "a callable f(t, eta, eta_d, eta_d_dot, eta_d_ddot) -> tau";
+      throw py::type_error(failure_ != nullptr
+                               ? "the factory of the Python controller '" + name_ + "' returned " +
+                                     std::string(py::repr(controller)) + ", neither " + law +
+                                     " nor an object with such an update()"
+                               : std::string("rovsmc.simulate: controller is neither a name, ") +
+                                     law + ", nor an object with such an update()");
     }
     if (py::hasattr(controller, "reset")) reset_ = controller.attr("reset");
   }
+  // A study's laws go on its worker threads: the Python objects with the GIL.
+  ~PythonLaw() override {
+    py::gil_scoped_acquire gil;
+    update_ = py::object();
+    reset_ = py::object();
+    error_.reset();
+  }
+  PythonLaw(const PythonLaw&) = delete;
+  PythonLaw& operator=(const PythonLaw&) = delete;
   void reset() noexcept override {
     py::gil_scoped_acquire gil;
-    if (!reset_ || error_) return;
+    if (!reset_ || failed_) return;
     try {
       reset_();
     } catch (py::error_already_set& e) {
-      error_.emplace(std::move(e));
+      keep(std::move(e), "raised in reset()");
     }
   }
   PluginResult update(double t, const Vec4& eta, const SignalSample& r) noexcept override {
@@ -269,7 +329,7 @@ class PythonLaw final : public ExternalLaw {
     out.ok = false;
     out.fault = PluginFault::update_failed;
     py::gil_scoped_acquire gil;
-    if (error_) return out;
+    if (failed_) return out;
     try {
       const auto array = [](const Vec4& v) { return py::array_t<double>(4, v.data()); };
       const py::object value =
@@ -286,10 +346,10 @@ class PythonLaw final : public ExternalLaw {
       out.fault = out.ok ? PluginFault::none : PluginFault::non_finite_tau;
       if (!out.ok) out.tau.setZero();
     } catch (py::error_already_set& e) {
-      error_.emplace(std::move(e));
+      keep(std::move(e), "raised at t = " + format_double(t) + " s");
     } catch (const std::exception& e) {  // the value_error above, or pybind11's casts
       PyErr_SetString(PyExc_ValueError, e.what());
-      error_.emplace();  // fetches that error
+      keep(py::error_already_set(), "failed at t = " + format_double(t) + " s");
     }
     return out;
   }
@@ -302,16 +362,111 @@ class PythonLaw final : public ExternalLaw {
   }
 
  private:
+  // The controller's exception: kept for rethrow(), or the study's failure (the GIL held).
+  void keep(py::error_already_set&& e, std::string when) {
+    if (failure_ != nullptr) {
+      failure_->record(std::move(e), name_, std::move(when));
+    } else {
+      error_.emplace(std::move(e));
+    }
+    failed_ = true;  // updates fail from now on
+  }
+
   py::object update_;
   py::object reset_;
   std::optional<py::error_already_set> error_;
+  bool failed_ = false;
+  PythonFailure* failure_ = nullptr;
+  std::string name_;
 };
+
+// A Python controller's parameters (controllers.NAME.parameters) as its factory gets them: a
+// dict of name -> float (one value) or list of floats.
+py::dict parameters_dict(const std::vector<PluginParameter>& parameters) {
+  py::dict d;
+  for (const PluginParameter& p : parameters) {
+    if (p.values.size() == 1) {
+      d[py::str(p.name)] = p.values[0];
+    } else {
+      d[py::str(p.name)] = py::cast(p.values);
+    }
+  }
+  return d;
+}
+
+// The laws of a study's (or tuning's) law.type external controllers: factory(parameters) per
+// run, on the worker threads, with the GIL. Its exception, or the controllers', is recorded in
+// `failure` (and stops the work); the run then fails.
+std::shared_ptr<const ExternalLawFactory> python_laws(const py::object& factory,
+                                                      PythonFailure& failure) {
+  if (!PyCallable_Check(factory.ptr())) {
+    throw py::type_error(
+        "controller= is a factory: a callable factory(parameters: dict) -> controller (a "
+        "callable f(t, eta, eta_d, eta_d_dot, eta_d_ddot) -> tau or an object with that "
+        "update()), found " +
+        std::string(py::repr(factory)));
+  }
+  auto held = std::make_shared<py::object>(factory);
+  const auto laws =
+      [held, failure = &failure](
+          const std::string& controller,
+          const std::vector<PluginParameter>& parameters) -> std::unique_ptr<ExternalLaw> {
+    py::gil_scoped_acquire gil;
+    try {
+      const py::object law = (*held)(parameters_dict(parameters));
+      return std::make_unique<PythonLaw>(law, failure, controller);
+    } catch (py::error_already_set& e) {
+      failure->record(std::move(e), controller, "could not be made: the factory raised");
+    } catch (const std::exception& e) {  // PythonLaw's type_error
+      PyErr_SetString(PyExc_TypeError, e.what());
+      failure->record(py::error_already_set(), controller, "could not be made: the factory failed");
+    }
+    throw std::runtime_error("the Python controller '" + controller + "' could not be made");
+  };
+  // The factory released with the GIL (the last holder is the calling thread's).
+  return std::shared_ptr<const ExternalLawFactory>(new ExternalLawFactory(laws),
+                                                   [](const ExternalLawFactory* f) {
+                                                     py::gil_scoped_acquire gil;
+                                                     delete f;
+                                                   });
+}
+
+// Whether `controller` is a factory (a class, or a callable of one argument) rather than the
+// law itself (rovsmc.simulate of a scenario's external law takes either).
+bool is_factory(const py::object& controller) {
+  if (PyType_Check(controller.ptr())) return true;
+  if (py::hasattr(controller, "update")) return false;
+  try {
+    const py::object signature = py::module_::import("inspect").attr("signature")(controller);
+    const py::object none = py::none();
+    signature.attr("bind")(none);
+    try {
+      signature.attr("bind")(none, none, none, none, none);
+      return false;
+    } catch (py::error_already_set&) {
+      return true;
+    }
+  } catch (py::error_already_set&) {
+    return false;
+  }
+}
 
 PyRun simulate_run(const PyScenario& scenario_in, const py::object& controller_in,
                    std::optional<double> log_interval, bool check, std::optional<double> rate_hz,
-                   const std::string& python_name) {
+                   const std::optional<std::string>& python_name) {
   const bool named = py::isinstance<py::str>(controller_in);
-  const std::string name = named ? controller_in.cast<std::string>() : python_name;
+  // A Python controller is the law of the scenario's law.type external controller `name`
+  // (None: its only one), or else of a new controller `name` (None: "python").
+  std::string name = named ? controller_in.cast<std::string>() : python_name.value_or("python");
+  if (!named && !python_name) {
+    std::vector<std::string> external;
+    for (const NamedController& c : scenario_in.scenario.controllers) {
+      if (c.parameters.law_type == LawType::external) external.push_back(c.name);
+    }
+    if (external.size() == 1) name = external[0];
+  }
+  const NamedController* slot = named ? nullptr : scenario_in.scenario.find(name);
+  const bool external = slot != nullptr && slot->parameters.law_type == LawType::external;
   std::vector<std::string> overrides;
   if (log_interval) overrides.push_back("simulation.log_interval=" + format_double(*log_interval));
   std::optional<PythonLaw> python;
@@ -321,7 +476,14 @@ PyRun simulate_run(const PyScenario& scenario_in, const py::object& controller_i
         "controller has its own (controllers." +
         name + ".rate_hz)");
   }
-  if (!named) {
+  if (external) {
+    // The scenario's slot: the law (or the factory's, given the slot's parameters) at its
+    // rate_hz (or `rate_hz`), with its other keys.
+    python.emplace(is_factory(controller_in)
+                       ? controller_in(parameters_dict(slot->parameters.plugin.parameters))
+                       : controller_in);
+    if (rate_hz) overrides.push_back("controllers." + name + ".rate_hz=" + format_double(*rate_hz));
+  } else if (!named) {
     python.emplace(controller_in);
     // The run's controller: ntsmc's keys (its observer runs beside for the report), the law
     // the callable, at rate_hz (else every plant step), validated as --set would.
@@ -336,7 +498,7 @@ PyRun simulate_run(const PyScenario& scenario_in, const py::object& controller_i
       overrides.empty() ? scenario_in : scenario_in.with_overrides(overrides);
   const Scenario& s = scenario.scenario;
   NamedController controller = scenario.controller(name);
-  if (python) controller.parameters.law_type = LawType::plugin;
+  if (python && !external) controller.parameters.law_type = LawType::plugin;
   const ClosedLoop loop(s.loop_for(controller));
   const CsvColumns columns = CsvColumns::of(loop.parameters(), s.simulation);
 
@@ -449,13 +611,25 @@ py::dict runs_table(const Study& study, const std::vector<StudyRun>& runs) {
   return table;
 }
 
-PyStudy run_study_unchecked(const std::filesystem::path& path, std::optional<long long> samples,
-                            std::optional<int> threads,
-                            const std::vector<std::filesystem::path>& allow_plugins) {
-  PyStudy out;
+// The limits of a study or tuning file read from Python: its plugins, and external laws when
+// a controller factory is given.
+WorkLimits python_limits(const std::vector<std::filesystem::path>& allow_plugins,
+                         const py::object& controller) {
   WorkLimits limits;
   for (const std::filesystem::path& p : allow_plugins) limits.allowed_plugins.push_back(p.string());
-  out.study = load_study(path.string(), limits);
+  limits.external_laws = !controller.is_none();
+  return limits;
+}
+
+PyStudy run_study_unchecked(const std::filesystem::path& path, std::optional<long long> samples,
+                            std::optional<int> threads,
+                            const std::vector<std::filesystem::path>& allow_plugins,
+                            const py::object& controller) {
+  PyStudy out;
+  out.study = load_study(path.string(), python_limits(allow_plugins, controller));
+  PythonFailure failure;
+  failure.stop = &g_study_stop;
+  if (!controller.is_none()) out.study.external_laws = python_laws(controller, failure);
   if (samples) {
     if (*samples < 1) {
       throw StudyError("samples=" + std::to_string(*samples) +
@@ -479,28 +653,115 @@ PyStudy run_study_unchecked(const std::filesystem::path& path, std::optional<lon
         return runs;
       },
       g_study_stop);
+  out.study.external_laws.reset();
+  if (failure.failed) failure.raise(g_study_error, "rovsmc.study");
   out.table = runs_table(out.study, out.runs);
   out.summary = to_python(detail::summary_document(out.study, out.runs, false));
   out.thrusters = to_python(detail::thrusters_document(out.study));
   return out;
 }
 
-// Every error of a study is a StudyError (a ValueError), whatever raised it inside, but for
-// Python's own (KeyboardInterrupt) and a file that cannot be written (OutputError).
-PyStudy run_study(const std::filesystem::path& path, std::optional<long long> samples,
-                  std::optional<int> threads,
-                  const std::vector<std::filesystem::path>& allow_plugins) {
+// Every error of `work` is an Error ("CALL: ..."; a ValueError), whatever raised it inside, but
+// for Python's own (KeyboardInterrupt) and a file that cannot be written (OutputError).
+template <class Error, class Work>
+auto errors_as(const char* call, Work work) -> decltype(work()) {
   try {
-    return run_study_unchecked(path, samples, threads, allow_plugins);
+    return work();
   } catch (const py::error_already_set&) {
     throw;
-  } catch (const StudyError&) {
+  } catch (const Error&) {
     throw;
   } catch (const OutputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw StudyError(std::string("rovsmc.study: ") + e.what());
+    throw Error(std::string(call) + ": " + e.what());
   }
+}
+
+PyStudy run_study(const std::filesystem::path& path, std::optional<long long> samples,
+                  std::optional<int> threads,
+                  const std::vector<std::filesystem::path>& allow_plugins,
+                  const py::object& controller) {
+  return errors_as<StudyError>("rovsmc.study", [&] {
+    return run_study_unchecked(path, samples, threads, allow_plugins, controller);
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tuning (src/tune.cpp, as `rovsmc tune` drives it in app/tune_command.cpp).
+
+// The tuning file `path` tuned; its law.type external controller's law from `controller`'s
+// factory. Writes tuned.yaml, history.csv, summary.json and summary.md in `directory` (when
+// given; the .partial names when interrupted) as the command line does. The GIL released.
+py::dict run_tune_unchecked(const std::filesystem::path& path,
+                            std::optional<std::filesystem::path> directory,
+                            std::optional<long long> max_evaluations, std::optional<int> threads,
+                            const std::vector<std::filesystem::path>& allow_plugins,
+                            const py::object& controller) {
+  Tuning tuning = load_tuning(path.string(), python_limits(allow_plugins, controller));
+  if (threads && *threads < 1) {
+    throw TuningError("threads=" + std::to_string(*threads) +
+                      ": out of range; allowed: threads >= 1 (None: every core)");
+  }
+  if (max_evaluations && !max_evaluations_key().accepts(static_cast<double>(*max_evaluations))) {
+    throw TuningError("max_evaluations=" + std::to_string(*max_evaluations) +
+                      ": out of range; allowed: " + std::string(max_evaluations_key().allowed));
+  }
+  PythonFailure failure;
+  failure.stop = &g_study_stop;
+  if (!controller.is_none()) tuning.study.external_laws = python_laws(controller, failure);
+  TuneOptions options;
+  options.threads =
+      threads ? *threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (max_evaluations) options.max_evaluations = *max_evaluations;
+  options.stop = &study_stop_requested;
+  if (directory) {
+    std::error_code ec;
+    std::filesystem::create_directories(*directory, ec);
+    if (ec) {
+      throw OutputError("cannot create output directory '" + directory->string() +
+                        "': " + ec.message());
+    }
+  }
+  g_study_stop.store(false);
+  const TuneResult result = run_interruptible(
+      [&] {
+        TuneResult r = tune(tuning, options);
+        // A controller's exception is no result to write; an interruption is (partial).
+        if (directory && !failure.failed) write_tune_outputs(tuning, r, directory->string());
+        return r;
+      },
+      g_study_stop);
+  tuning.study.external_laws.reset();
+  if (failure.failed) failure.raise(g_tuning_error, "rovsmc.tune");
+  const std::vector<std::string> columns = tuning.value_columns();
+  const Evaluation& best = result.history[result.best];
+  const Evaluation& start = result.history.front();
+  py::dict values, start_values;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    values[py::str(columns[i])] = best.values[i];
+    start_values[py::str(columns[i])] = start.values[i];
+  }
+  py::dict out;
+  out["values"] = values;
+  out["start"] = start_values;
+  out["objective"] = best.objective;
+  out["start_objective"] = start.objective;
+  out["feasible"] = best.feasible;
+  out["best"] = best.index;
+  out["evaluations"] = result.history.size();
+  out["stop_reason"] = result.stop_reason;
+  out["summary"] = py::module_::import("json").attr("loads")(tune_summary_json(tuning, result));
+  return out;
+}
+
+py::dict run_tune(const std::filesystem::path& path, std::optional<std::filesystem::path> directory,
+                  std::optional<long long> max_evaluations, std::optional<int> threads,
+                  const std::vector<std::filesystem::path>& allow_plugins,
+                  const py::object& controller) {
+  return errors_as<TuningError>("rovsmc.tune", [&] {
+    return run_tune_unchecked(path, directory, max_evaluations, threads, allow_plugins, controller);
+  });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -729,7 +990,8 @@ class PyPlant {
 
 void define_errors(py::module_& m) {
   py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
-  py::register_exception<StudyError>(m, "StudyError", PyExc_ValueError);
+  g_study_error = py::register_exception<StudyError>(m, "StudyError", PyExc_ValueError);
+  g_tuning_error = py::register_exception<TuningError>(m, "TuningError", PyExc_ValueError);
   py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
   static py::exception<NumericalFault> diverged(m, "SimulationDiverged", PyExc_RuntimeError);
   g_diverged = diverged;
@@ -743,6 +1005,9 @@ void define_errors(py::module_& m) {
       "A study that cannot be read, is invalid or fails (rovsmc.study raises no other error but "
       "OutputError and KeyboardInterrupt).";
   m.attr("OutputError").attr("__doc__") = "A file that cannot be written.";
+  m.attr("TuningError").attr("__doc__") =
+      "A tuning file that cannot be read, is invalid or fails (rovsmc.tune raises no other "
+      "error but OutputError and KeyboardInterrupt).";
 }
 
 void define_scenarios(py::module_& m) {
@@ -904,13 +1169,16 @@ void define_runs(py::module_& m) {
 
   m.def("simulate", &simulate_run, py::arg("scenario"), py::arg("controller"),
         py::arg("log_interval") = py::none(), py::arg("check") = true, py::kw_only(),
-        py::arg("rate_hz") = py::none(), py::arg("name") = "python",
+        py::arg("rate_hz") = py::none(), py::arg("name") = py::none(),
         "Simulates `controller` (a name in scenario.controllers) on `scenario`, as `rovsmc run` "
         "does, and returns a Run. `controller` may instead be your own: a callable f(t, eta, "
         "eta_d, eta_d_dot, eta_d_ddot) -> tau (float64 arrays of 4 in; 4 numbers out, body X, "
         "Y, Z [N], N [N m]) or an object with that update() and an optional reset(), run at "
-        "`rate_hz` (default: every plant step) as the law of a controller `name` with ntsmc's "
-        "other keys (docs/python.md); its exception stops the run and is raised. `log_interval` "
+        "`rate_hz` (default: every plant step) as the law of a controller `name` (None: "
+        "'python') with ntsmc's other keys (docs/python.md); or, for the scenario's law.type "
+        "external controller `name` (None: its only one), that law or a factory(parameters) "
+        "-> law given the slot's parameters. Its exception stops the run and is raised. "
+        "`log_interval` "
         "[s] replaces simulation.log_interval "
         "(validated like --set). A numerical fault raises SimulationDiverged (with the partial "
         "Run); with check=False the Run is returned with status 'diverged'. The GIL is released "
@@ -936,12 +1204,35 @@ void define_studies(py::module_& m) {
   m.def("study", &run_study, py::arg("path"), py::arg("samples") = py::none(),
         py::arg("threads") = py::none(), py::kw_only(),
         py::arg("allow_plugins") = std::vector<std::filesystem::path>{},
+        py::arg("controller") = py::none(),
         "Runs the study file `path` (studies/*.yaml, docs/studies.md) as `rovsmc study` does: "
         "`samples` replaces the file's count, `threads` (None: every core) runs samples in "
-        "parallel with the same results; `allow_plugins` as in load_scenario. Returns a "
-        "StudyResult. Raises StudyError (a bad file, "
+        "parallel with the same results; `allow_plugins` as in load_scenario. `controller`: "
+        "the law of the study's law.type external controllers, a factory(parameters) -> "
+        "controller (as simulate() takes) called once per run with the sample's "
+        "controllers.NAME.parameters (dict of float or list); an exception in it or in the "
+        "controller stops the study with a StudyError naming both. Returns a StudyResult. Raises "
+        "StudyError (a bad file, "
         "samples or threads, or any other failure of the study); Ctrl-C stops it "
         "(KeyboardInterrupt).");
+}
+
+void define_tune(py::module_& m) {
+  m.def("tune", &run_tune, py::arg("path"), py::arg("directory") = py::none(), py::kw_only(),
+        py::arg("max_evaluations") = py::none(), py::arg("threads") = py::none(),
+        py::arg("allow_plugins") = std::vector<std::filesystem::path>{},
+        py::arg("controller") = py::none(),
+        "Tunes with the tuning file `path` (tunings/*.yaml, docs/tuning.md) as `rovsmc tune` "
+        "does, and writes tuned.yaml, history.csv, summary.json and summary.md in `directory` "
+        "when given (atomically; the .partial names when interrupted). `controller`: the law "
+        "of the file's law.type external controller, a factory(parameters) -> controller (as "
+        "study() takes), so that its keys controllers.NAME.parameters.P can be tuned. "
+        "`max_evaluations` replaces the file's budget, `threads` (None: every core) gives the "
+        "same result for any count. Returns a dict: values (the best point, per value "
+        "column), start, objective, start_objective, feasible, best (its evaluation index), "
+        "evaluations, stop_reason, summary (summary.json). Raises TuningError (a bad file, a "
+        "failure, an exception of the controller naming it), OutputError; Ctrl-C stops it "
+        "(KeyboardInterrupt, after the partial outputs are written).");
 }
 
 void define_controller(py::module_& m) {
@@ -1091,6 +1382,7 @@ PYBIND11_MODULE(rovsmc, m) {
   define_scenarios(m);
   define_runs(m);
   define_studies(m);
+  define_tune(m);
   define_controller(m);
   define_plant(m);
   define_reprs(m);

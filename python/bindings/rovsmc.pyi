@@ -3,7 +3,7 @@
 command line; runs come back as numpy arrays (docs/python.md)."""
 
 from os import PathLike
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Callable, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -22,6 +22,10 @@ class ScenarioError(ValueError):
 class StudyError(ValueError):
     """A study that cannot be read, is invalid or fails: rovsmc.study raises no other error
     but OutputError and KeyboardInterrupt."""
+
+class TuningError(ValueError):
+    """A tuning file that cannot be read, is invalid or fails: rovsmc.tune raises no other
+    error but OutputError and KeyboardInterrupt."""
 
 class OutputError(OSError):
     """A file that cannot be written."""
@@ -112,9 +116,13 @@ class Run:
         """Writes the run as `rovsmc run` writes NAME.csv, byte for byte."""
     def __len__(self) -> int: ...
 
-def simulate(scenario: Scenario, controller: str, log_interval: Optional[float] = None,
-             check: bool = True) -> Run:
-    """Simulates `controller` on `scenario` as `rovsmc run` does. A numerical fault raises
+def simulate(scenario: Scenario, controller: Any, log_interval: Optional[float] = None,
+             check: bool = True, *, rate_hz: Optional[float] = None,
+             name: Optional[str] = None) -> Run:
+    """Simulates `controller` on `scenario` as `rovsmc run` does: a name of the scenario's, or
+    your own law (a callable f(t, eta, eta_d, eta_d_dot, eta_d_ddot) -> tau or an object with
+    that update()); for a scenario's law.type external controller (`name`, None: its only one)
+    the law or a factory(parameters) -> law (docs/python.md). A numerical fault raises
     SimulationDiverged (check=False: returns the Run with status 'diverged'). Releases the GIL;
     Ctrl-C raises KeyboardInterrupt within a fraction of a second."""
 
@@ -136,10 +144,22 @@ class StudyResult:
     def __len__(self) -> int: ...
 
 def study(path: _Path, samples: Optional[int] = None,
-          threads: Optional[int] = None, *, allow_plugins: Sequence[_Path] = ()) -> StudyResult:
+          threads: Optional[int] = None, *, allow_plugins: Sequence[_Path] = (),
+          controller: Optional[Callable[[dict[str, Any]], Any]] = None) -> StudyResult:
     """Runs a study file as `rovsmc study` does (threads None: every core; same results for
-    any thread count). Raises StudyError (bad file, samples or threads, or any other failure
-    of the study); Ctrl-C raises KeyboardInterrupt."""
+    any thread count); `controller`: the factory(parameters) -> law of its law.type external
+    controllers, called once per run. Raises StudyError (bad file, samples or threads, an
+    exception of the controller naming it, or any other failure of the study); Ctrl-C raises
+    KeyboardInterrupt."""
+
+def tune(path: _Path, directory: Optional[_Path] = None, *,
+         max_evaluations: Optional[int] = None, threads: Optional[int] = None,
+         allow_plugins: Sequence[_Path] = (),
+         controller: Optional[Callable[[dict[str, Any]], Any]] = None) -> dict[str, Any]:
+    """Tunes with a tuning file as `rovsmc tune` does, writing its outputs in `directory` when
+    given; `controller` as for study(). Returns {values, start, objective, start_objective,
+    feasible, best, evaluations, stop_reason, summary}. Raises TuningError, OutputError;
+    Ctrl-C raises KeyboardInterrupt."""
 
 class ControllerFault(RuntimeError):
     """Raised by Controller.update (raise_on_fault=True) when the kernel replaced an input, its

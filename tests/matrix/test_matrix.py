@@ -3,7 +3,8 @@
 
 Paths: `rovsmc run`, `rovsmc paper --no-plots`, `rovsmc study` (2 samples, threads 1 and 2, the
 same bytes), `rovsmc tune` (2 evaluations), `rovsmc vehicle --json`, the C++ kernel and the C API
-(tests/matrix/matrix_probe.cpp), and the Python module's simulate, study and Controller. Each test
+(tests/matrix/matrix_probe.cpp), and the Python module's simulate (also of a Python controller
+in a law.type external slot), study and Controller. Each test
 function is one path; ctest runs each as its own entry (matrix_PATH, label matrix).
 
 Environment (set by ctest): ROVSMC_CLI, ROVSMC_MATRIX_PROBE, ROVSMC_SOURCE_DIR, and PYTHONPATH
@@ -315,6 +316,28 @@ def test_python_simulate(config, tmp_path):
         run.to_csv(tmp_path / f"{name}.csv")
         assert (tmp_path / f"{name}.csv").read_bytes() == \
             (tmp_path / "cli" / f"{name}.csv").read_bytes()
+    # A Python controller in the row's law slot (law.type external; the CLI has no host for it):
+    # a PD made by the factory from the slot's parameters, on the row's vehicle and sampling.
+    rate = SAMPLINGS[config.sampling]
+    slot = tmp_path / "external.yaml"
+    slot.write_text(config.scenario_yaml(plugin=False) +
+                    "  pd_external: {law: {type: external}, parameters: {kp: 20, kd: 10}" +
+                    (f", rate_hz: {rate}}}\n" if rate else "}\n"))
+    made = []
+
+    def factory(parameters):
+        made.append(parameters)
+        kp, kd = parameters["kp"], parameters["kd"]
+        return lambda t, eta, eta_d, eta_d_dot, _: list(kp * (eta_d - eta) + kd * eta_d_dot)
+
+    external = rovsmc.load_scenario(str(slot))
+    run = rovsmc.simulate(external, factory, name="pd_external")
+    assert made == [{"kp": 20.0, "kd": 10.0}]
+    assert run.status == "ok" and run.controller == "pd_external"
+    assert thruster_columns(run.columns) == [f"u{i + 1}" for i in range(config.thrusters)]
+    check_metrics_entry(run.metrics, config.thrusters, "Run.metrics pd_external")
+    with pytest.raises(rovsmc.ScenarioError, match="law.type external: the controller kernel"):
+        rovsmc.Controller(external, "pd_external")
 
 
 @pytest.mark.parametrize("config", CONFIGURATIONS, ids=IDS)
