@@ -83,7 +83,7 @@ py::object to_python(const detail::Json& j) {
   }
 }
 
-// The exception types the module raises besides the registered ScenarioError and StudyError.
+// Exception types the module raises by handle (PyErr_SetObject, raise_from).
 py::handle g_diverged;      // rovsmc.SimulationDiverged
 py::handle g_study_error;   // rovsmc.StudyError
 py::handle g_tuning_error;  // rovsmc.TuningError
@@ -243,12 +243,6 @@ py::object make_diverged(const PyRun& run, const SimulationResult& result, doubl
   return error;
 }
 
-// A Python controller as a run's law (rovsmc.simulate(scenario, controller=f)): f(t, eta, eta_d,
-// eta_d_dot, eta_d_ddot), or the object's update(...) with the same arguments (float64 arrays
-// of 4), returns tau (4 numbers); its reset(), if any, runs before the run. Called with the GIL
-// (the run releases it). An exception stops the run (the fault update_failed) and is raised
-// again, unchanged, when the run returns (rethrow()); a non-finite tau is the run's numerical
-// fault, as a plugin's.
 // The first exception of a study's or a tuning's Python controllers (or their factory), with
 // the controller's name: it stops the work (g_study_stop) and is raised when the work returns.
 struct PythonFailure {
@@ -287,6 +281,13 @@ struct PythonFailure {
   }
 };
 
+// A Python controller as a run's law (rovsmc.simulate(scenario, controller=f)): f(t, eta, eta_d,
+// eta_d_dot, eta_d_ddot), or the object's update(...) with the same arguments (float64 arrays
+// of 4), returns tau (4 numbers); its reset(), if any, runs before the run. Called with the GIL
+// (the run releases it). An exception stops the run (the fault update_failed) and is raised
+// again, unchanged, when the run returns (rethrow()); a non-finite tau is the run's numerical
+// fault, as a plugin's. In a study or tuning (python_laws: one per run, on the worker threads)
+// the exception is also recorded in the work's PythonFailure, which stops it.
 class PythonLaw final : public ExternalLaw {
  public:
   // `failure`, `name`: a study's (the error is recorded there as well, and stops the study).
