@@ -247,7 +247,7 @@ class CompositionPolicy {
       throw std::invalid_argument(
           "law.update continuous: the external law has no evaluate (it runs sampled only)");
     }
-    if (p.law_type == LawType::plugin && external != nullptr) {
+    if (external_law(p.law_type) && external != nullptr) {
       external->reset();
       controller_.set_plugin(external);
     } else if (p.law_type == LawType::plugin) {
