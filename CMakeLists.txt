@@ -71,6 +71,7 @@ add_library(rovsmc
   src/metrics_json.cpp
   src/observer.cpp
   src/output_file.cpp
+  src/excitation.cpp
   src/plant.cpp
   src/plugin_controller.cpp
   src/presets.cpp

@@ -54,8 +54,10 @@ NamedController Reader::read_controller(const Key& key, const Tree& node) {
   }
   NamedController c;
   c.name = key.name;
-  std::vector<std::string_view> keys{kPresetKey,         kOpenLoopTau.key,   kOpenLoopThrust.key,
-                                     kOpenLoopStart.key, kPluginLibrary.key, kPluginParameters.key};
+  std::vector<std::string_view> keys{
+      kPresetKey,           kOpenLoopTau.key,        kOpenLoopThrust.key,
+      kOpenLoopStart.key,   kOpenLoopExcitation.key, kPluginLibrary.key,
+      kPluginParameters.key};
   for (std::string_view k : keys_of([&](auto& a) { fields(a, c.parameters); })) keys.push_back(k);
   for (std::string_view k : keys_of([&](auto& a) { fields(a, c.sampling); })) keys.push_back(k);
   check_keys(node, path, keys);
@@ -159,7 +161,7 @@ void Reader::read_plugin(const Tree& node, const std::string& path, ControllerPa
 // The open-loop keys: tau (per DOF) or thrust (a list, its length checked against the
 // thrusters in check_open_loop), and start_time; only with preset: open_loop.
 void Reader::read_open_loop(const Tree& node, const std::string& path, OpenLoopParameters& o) {
-  for (const Field* f : {&kOpenLoopTau, &kOpenLoopThrust, &kOpenLoopStart}) {
+  for (const Field* f : {&kOpenLoopTau, &kOpenLoopThrust, &kOpenLoopStart, &kOpenLoopExcitation}) {
     const Tree* n = node.find(f->key);
     if (n != nullptr && !o.enabled) {
       const std::string k(f->key);
@@ -196,6 +198,128 @@ void Reader::read_open_loop(const Tree& node, const std::string& path, OpenLoopP
   if (const Tree* n = node.find(kOpenLoopStart.key)) {
     o.start_time = number(*n, join(path, "start_time"), kOpenLoopStart.rule);
   }
+  if (const Tree* n = node.find(kOpenLoopExcitation.key)) {
+    read_excitations(*n, join(path, kOpenLoopExcitation.key), tau != nullptr, o);
+  }
+}
+
+namespace {
+
+// The archive that lists every key an excitation may have (of any waveform and channel).
+struct EveryExcitationKey : KeyList {
+  static constexpr bool kEveryExcitationKey = true;
+};
+
+// "signal chirp, prbs and multisine": the waveforms that have `key`.
+std::string owners_of(std::string_view key) {
+  std::vector<std::string> owners;
+  for (const Named<ExcitationSignal>& s : kExcitationSignals) {
+    ExcitationParameters e;
+    e.signal = s.value;
+    const auto keys = keys_of([&](auto& a) { fields(a, e); });
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) owners.emplace_back(s.name);
+  }
+  std::string out;
+  for (std::size_t i = 0; i < owners.size(); ++i) {
+    if (i > 0) out += i + 1 == owners.size() ? " and " : ", ";
+    out += owners[i];
+  }
+  return "signal " + out;
+}
+
+}  // namespace
+
+// An open-loop controller's excitations: 1..kMaxExcitations maps of fields(ExcitationParameters),
+// all on DOF of tau or all on thrusters (which then commands the thrusters directly, from its
+// `thrust` or zero), each waveform's keys only (a key of another is refused, naming its owners).
+void Reader::read_excitations(const Tree& n, const std::string& p, bool tau_given,
+                              OpenLoopParameters& o) {
+  const std::string count = "1 to " + std::to_string(kMaxExcitations) +
+                            " excitations, each a map of signal, channel, amplitude, duration, ...";
+  if (n.kind != Tree::Kind::kList || n.children.empty()) {
+    fail(n.origin, p,
+         n.kind == Tree::Kind::kList ? "no excitations"
+                                     : "expected a list of excitations, found " + describe(n),
+         count);
+  }
+  if (n.children.size() > static_cast<std::size_t>(kMaxExcitations)) {
+    fail(n.origin, p, std::to_string(n.children.size()) + " excitations", count);
+  }
+  EveryExcitationKey list;
+  const ExcitationParameters defaults;
+  fields(list, defaults);
+  const std::vector<std::string_view>& every = list.keys;
+  bool on_thrusters = false;
+  bool on_dof = false;
+  for (std::size_t i = 0; i < n.children.size(); ++i) {
+    const Tree& entry = n.children[i];
+    const std::string ep = p + "[" + std::to_string(i) + "]";
+    if (entry.kind != Tree::Kind::kMap) {
+      fail(entry.origin, ep,
+           "expected an excitation (a map of signal, channel, ...), found " + describe(entry));
+    }
+    for (const Field* f : {&kExcitationSignalField, &kExcitationAmplitude, &kExcitationDuration}) {
+      if (entry.find(f->key) == nullptr) {
+        fail(entry.origin, join(ep, f->key), "missing", std::string(f->meaning));
+      }
+    }
+    const Tree* channel = entry.find(kExcitationChannel.key);
+    const Tree* thruster = entry.find(kExcitationThruster.key);
+    if ((channel == nullptr) == (thruster == nullptr)) {
+      fail(entry.origin, ep, channel ? "both channel and thruster" : "neither channel nor thruster",
+           "channel: a DOF (" + std::string(names_text<kDofNames>) +
+               ") of tau, or thruster: one thruster's command (1..N)");
+    }
+    ExcitationParameters e;
+    if (thruster != nullptr) {  // it decides which keys follow (fields(ExcitationParameters))
+      e.thruster = static_cast<int>(
+          number(*thruster, join(ep, kExcitationThruster.key), kExcitationThruster.rule));
+    }
+    FieldReader reader(*this, entry, ep, "", nullptr);
+    fields(reader, e);  // the signal first: it decides the keys that follow
+    const std::vector<std::string_view> chosen = keys_of([&](auto& a) { fields(a, e); });
+    for (const Key& k : entry.keys) {
+      const bool known = std::find(every.begin(), every.end(), k.name) != every.end();
+      const bool used = std::find(chosen.begin(), chosen.end(), k.name) != chosen.end();
+      if (known && !used) {
+        fail(k.origin, join(ep, k.name),
+             "'" + k.name + "' is a key of " + owners_of(k.name) + ", and this excitation is " +
+                 name_of(kExcitationSignals, e.signal),
+             "the keys of its signal, or another signal");
+      }
+    }
+    check_keys(entry, ep, chosen);
+    if (has_band(e.signal) && e.signal != ExcitationSignal::chirp && !(e.low_hz < e.high_hz) &&
+        !(e.signal == ExcitationSignal::multisine && e.components == 1)) {
+      fail(entry.key(kExcitationHigh.key) ? entry.key(kExcitationHigh.key)->origin : entry.origin,
+           join(ep, kExcitationHigh.key),
+           number_text(e.high_hz) + " is not above low_hz " + number_text(e.low_hz),
+           "high_hz > low_hz");
+    }
+    if (e.signal == ExcitationSignal::prbs && prbs_order(e.low_hz, e.high_hz) > kMaxPrbsOrder) {
+      fail(entry.origin, ep,
+           "a PRBS of bit time 0.443 / high_hz that repeats no sooner than 1 / low_hz needs more "
+           "than 4095 bits",
+           "high_hz / low_hz <= " + number_text(4095.0 * kPrbsBitBandwidth));
+    }
+    (e.thruster > 0 ? on_thrusters : on_dof) = true;
+    o.excitations[i] = e;
+  }
+  if (on_thrusters && on_dof) {
+    fail(n.origin, p, "excitations on DOF of tau and on thrusters",
+         "all on DOF (added to tau, allocated) or all on thrusters (the commands, not allocated)");
+  }
+  if (on_thrusters && tau_given) {
+    fail(n.origin, p, "excitations on thrusters with tau",
+         "thrust (the constant commands) with thruster excitations, or DOF excitations with tau");
+  }
+  if (on_dof && o.direct_thrust) {
+    fail(n.origin, p, "excitations on DOF of tau with thrust",
+         "tau with DOF excitations, or thruster excitations with thrust");
+  }
+  if (on_thrusters) o.direct_thrust = true;
+  o.excitation_count = static_cast<int>(n.children.size());
+  origins[p] = n.origin;
 }
 
 // A switching gain: a number or 4-list (fixed), or a map. In a map, `adaptive` defaults to the

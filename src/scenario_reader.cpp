@@ -73,7 +73,7 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 }
 
 WorkLimits WorkLimits::none() {
-  return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), {}};
 }
 
 double estimated_csv_bytes(const SimulationSettings& s) {

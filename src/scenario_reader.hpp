@@ -63,6 +63,8 @@ class Reader : public NodeReader {
 
   NamedController read_controller(const Key& key, const Tree& node);
   void read_open_loop(const Tree& node, const std::string& path, OpenLoopParameters& o);
+  void read_excitations(const Tree& node, const std::string& path, bool tau_given,
+                        OpenLoopParameters& o);
   void read_plugin(const Tree& node, const std::string& path, ControllerParameters& c);
   void check_open_loop(const Scenario& s) const;
   void check_allocation(const Scenario& s) const;

@@ -311,7 +311,20 @@ void Reader::check_open_loop(const Scenario& s) const {
   const int n = static_cast<int>(resolved_layout(s.loop.thrusters).size());
   for (const NamedController& c : s.controllers) {
     const OpenLoopParameters& o = c.parameters.open_loop;
-    if (!o.enabled || !o.direct_thrust || o.thrust_count == n) continue;
+    if (!o.enabled || !o.direct_thrust) continue;
+    const std::string excitation = join(join("controllers", c.name), kOpenLoopExcitation.key);
+    for (int i = 0; i < o.excitation_count; ++i) {
+      const ExcitationParameters& e = o.excitations[static_cast<std::size_t>(i)];
+      if (e.thruster <= n) continue;
+      const std::string p =
+          excitation + "[" + std::to_string(i) + "]." + std::string(kExcitationThruster.key);
+      fail_relation(
+          {excitation}, p,
+          "thruster " + std::to_string(e.thruster) + " of a layout of " + std::to_string(n),
+          "1 to " + std::to_string(n) + " (the layout's order)");
+    }
+    // Thruster excitations without `thrust`: the constant commands are zero.
+    if (o.thrust_count == n || (o.thrust_count == 0 && o.excitation_count > 0)) continue;
     const std::string p = join(join("controllers", c.name), "thrust");
     fail_relation(
         {p}, p,

@@ -152,14 +152,25 @@ class FieldWriter {
     if (!o.enabled) return;
     key(kPresetKey) << name(PresetId::open_loop);
     if (o.direct_thrust) {
-      key(kOpenLoopThrust.key) << YAML::Flow << YAML::BeginSeq;
-      for (int i = 0; i < o.thrust_count; ++i) out_ << number_text(o.thrust[i]);
-      out_ << YAML::EndSeq;
+      if (o.thrust_count > 0) {  // else thruster excitations on zero commands
+        key(kOpenLoopThrust.key) << YAML::Flow << YAML::BeginSeq;
+        for (int i = 0; i < o.thrust_count; ++i) out_ << number_text(o.thrust[i]);
+        out_ << YAML::EndSeq;
+      }
     } else {
       key(kOpenLoopTau.key);
       vec4(o.tau);
     }
     key(kOpenLoopStart.key) << number_text(o.start_time);
+    if (o.excitation_count == 0) return;
+    key(kOpenLoopExcitation.key) << YAML::BeginSeq;
+    for (int i = 0; i < o.excitation_count; ++i) {
+      out_ << YAML::Flow << YAML::BeginMap;
+      FieldWriter entry(out_, step_);
+      fields(entry, o.excitations[static_cast<std::size_t>(i)]);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
   }
 
  private:
@@ -183,6 +194,9 @@ class FieldWriter {
 // The archive that writes one Markdown table row per key: key, unit, default, allowed.
 class KeyTable {
  public:
+  // An excitation's rows: every waveform's and channel's keys (scenario_fields.hpp).
+  static constexpr bool kEveryExcitationKey = true;
+
   KeyTable(std::string& out, std::string prefix, bool from_preset)
       : out_(out), prefix_(std::move(prefix)), from_preset_(from_preset) {}
 
@@ -253,6 +267,10 @@ class KeyTable {
     open_loop.row(kOpenLoopTau, "0", range(kOpenLoopTau));
     open_loop.row(kOpenLoopThrust, "", "N numbers (instead of tau)");
     open_loop.row(kOpenLoopStart, number_text(none.start_time), range(kOpenLoopStart));
+    open_loop.row(kOpenLoopExcitation, "", "a list of maps of the keys below (entry I: excitation[I].KEY)");
+    KeyTable excitation(out_, join(join(prefix, kOpenLoopExcitation.key), "*"), false);
+    const ExcitationParameters one;
+    fields(excitation, one);
     open_loop.row(kPluginLibrary, "", "a path (absolute, or relative to the scenario's directory)");
     open_loop.row(kPluginParameters, "", "a map of names to a number or a list of numbers");
     KeyTable sub(out_, prefix, true);

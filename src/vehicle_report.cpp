@@ -9,6 +9,7 @@
 
 #include "json_documents.hpp"
 #include "json_text.hpp"
+#include "rovsmc/dof.hpp"
 #include "rovsmc/output_file.hpp"
 #include "scenario_fields.hpp"
 
@@ -19,7 +20,6 @@ namespace {
 using detail::Json;
 
 constexpr std::array<const char*, kDof> kDofRows = {"X", "Y", "Z", "N"};
-constexpr std::array<const char*, kDof> kDofNames = {"surge", "sway", "heave", "yaw"};
 constexpr std::array<const char*, kDof> kDofUnits = {"N", "N", "N", "N m"};
 constexpr const char* kFrame = "body: x forward, y starboard, z down (Fossen, SNAME)";
 
@@ -182,7 +182,7 @@ std::string ranges_text(const Thrusters& t) {
     const auto i = static_cast<std::size_t>(j);
     const DofRange r = dof_range(t, j);
     const std::string label =
-        std::string(kDofNames[i]) + " " + kDofRows[i] + " [" + kDofUnits[i] + "]";
+        std::string(kDofNames[i].name) + " " + kDofRows[i] + " [" + kDofUnits[i] + "]";
     if (r.bounded()) {
       rows.push_back({label, number(r.min), "...", number(r.max)});
     } else {
@@ -268,7 +268,7 @@ Json vehicle_report_document(const VehicleParameters& plant, const ThrusterParam
   for (int d = 0; d < kDof; ++d) {
     const auto i = static_cast<std::size_t>(d);
     const DofRange r = dof_range(t, d);
-    ranges[kDofNames[i]] = {
+    ranges[kDofNames[i].name] = {
         {"min", r.min}, {"max", r.max}, {"unit", kDofUnits[i]}, {"bounded", r.bounded()}};
   }
   j["dof_range"] = ranges;

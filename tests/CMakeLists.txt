@@ -6,6 +6,7 @@ add_executable(rovsmc_unit_tests
   test_types.cpp
   test_packet.cpp
   test_heading.cpp
+  test_excitation.cpp
   test_vehicle.cpp
   test_thrusters.cpp
   test_allocation.cpp

@@ -103,7 +103,8 @@ class OutputFeedbackLaw {
       : parameters_(parameters),
         thrusters_(thrusters),
         observer_(nominal_model, parameters.observer),
-        law_(nominal_model, parameters.law) {}
+        law_(nominal_model, parameters.law),
+        excitations_(parameters.open_loop.excitations, parameters.open_loop.excitation_count) {}
 
   const ControllerParameters& parameters() const { return parameters_; }
   const Thrusters& thrusters() const { return thrusters_; }
@@ -193,12 +194,24 @@ class OutputFeedbackLaw {
   }
 
  private:
-  // Open loop: tau (or B f of the direct commands) and f_cmd from start_time on, zero before.
+  // Open loop: tau (or B f of the direct commands) and f_cmd: the constant part from start_time
+  // on, zero before, plus the excitations (each zero outside its own interval).
   template <class Output>
   void open_loop_output(double t, Output& out) const {
     const OpenLoopParameters& o = parameters_.open_loop;
     out.sliding_variable.setZero();
-    if (t < o.start_time) {
+    if (o.excitation_count > 0) {
+      Vec4 tau = t < o.start_time ? Vec4::Zero() : o.tau;
+      ThrustVector thrust = t < o.start_time ? ThrustVector::Zero() : o.thrust;
+      excitations_.add(t, tau, thrust);
+      if (o.direct_thrust) {
+        out.command = thrusters_.clamp(thrust);
+        out.tau = thrusters_.body_force(out.command);
+      } else {
+        out.tau = tau;
+        allocate(tau, out);
+      }
+    } else if (t < o.start_time) {
       out.tau.setZero();
       out.command.setZero();
     } else if (o.direct_thrust) {
@@ -241,6 +254,7 @@ class OutputFeedbackLaw {
   Thrusters thrusters_;
   Observer observer_;
   ControlLaw law_;
+  ExcitationSet excitations_;  // parameters_.open_loop's, evaluated (after the hot members)
 };
 
 }  // namespace rovsmc

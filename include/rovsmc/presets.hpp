@@ -9,6 +9,7 @@
 #include "rovsmc/ardusub_pid.hpp"
 #include "rovsmc/composition.hpp"
 #include "rovsmc/control_law.hpp"
+#include "rovsmc/excitation.hpp"
 #include "rovsmc/kalman_estimator.hpp"
 #include "rovsmc/levant_differentiator.hpp"
 #include "rovsmc/observer.hpp"
@@ -17,10 +18,12 @@
 
 namespace rovsmc {
 
-/// An open-loop controller, for model checks against tank tests (docs/vehicles.md): from
-/// start_time on, a constant body force `tau` (allocated like any tau) or, with
-/// `direct_thrust`, the constant thruster commands `thrust` (clamped to the limits when the
-/// thrusters saturate); zero before. Neither the law nor the observer runs: the estimates and
+/// An open-loop controller, for model checks against tank tests (docs/vehicles.md) and the
+/// excitation of an identification run (docs/identification.md): from start_time on, a
+/// constant body force `tau` (allocated like any tau) or, with `direct_thrust`, the constant
+/// thruster commands `thrust` (clamped to the limits when the thrusters saturate); zero
+/// before; plus the `excitations` (excitation.hpp), each on one DOF of tau or, with
+/// direct_thrust, on one thruster. Neither the law nor the observer runs: the estimates and
 /// the gains keep their initial values and the sliding variable is zero.
 struct OpenLoopParameters {
   bool enabled = false;
@@ -29,6 +32,10 @@ struct OpenLoopParameters {
   ThrustVector thrust = ThrustVector::Zero();  ///< [N], one per thruster, zero past N
   int thrust_count = 0;                        ///< values given in `thrust` (N when used)
   double start_time = 0.0;                     ///< [s]
+  /// The first excitation_count are added to tau (DOF channels) or to thrust (thruster
+  /// channels, with direct_thrust).
+  std::array<ExcitationParameters, kMaxExcitations> excitations{};
+  int excitation_count = 0;
 };
 
 /// One output-feedback controller: an estimator and a control law (or, in open loop, neither).

@@ -45,7 +45,19 @@ COMPOSITIONS = {
 PLUGIN = os.environ.get("ROVSMC_PD_PLUGIN", "")
 if PLUGIN:
     COMPOSITIONS["pd_plugin"] = f"plugin: '{PLUGIN}', parameters: {{kp: [20, 20, 20, 5]}}"
-RUN_CONTROLLERS = CONTROLLERS + tuple(COMPOSITIONS)  # every controller of a row's scenario
+# Open-loop excitations (docs/identification.md): a PRBS and a chirp on tau, and a 3-2-1-1 on the
+# first thruster's command, for longer than any path runs (the kernel's fault test runs 2.6 s).
+OPEN_LOOPS = {
+    "excite_tau": "preset: open_loop, excitation: ["
+                  "{signal: prbs, channel: surge, amplitude: 2, duration: 100, low_hz: 10, "
+                  "high_hz: 100, seed: 3}, "
+                  "{signal: chirp, channel: yaw, amplitude: 0.2, duration: 100, low_hz: 1, "
+                  "high_hz: 20}]",
+    "excite_thruster": "preset: open_loop, excitation: ["
+                       "{signal: 3211, thruster: 1, amplitude: 1, "
+                       "duration: 100}]",
+}
+RUN_CONTROLLERS = CONTROLLERS + tuple(COMPOSITIONS) + tuple(OPEN_LOOPS)  # a row's controllers
 DURATION = 0.2  # [s] of every run: long enough for several control periods and sensor samples
 
 
@@ -92,6 +104,8 @@ class Configuration:
             if rate:
                 keys += f", law: {{period: {1 / rate}}}" if name == "pid" else f", rate_hz: {rate}"
             lines.append(f"  {name}: {{{keys}}}")
+        for name, keys in OPEN_LOOPS.items():
+            lines.append(f"  {name}: {{{keys}, rate_hz: {rate}}}" if rate else f"  {name}: {{{keys}}}")
         return "\n".join(lines) + "\n"
 
 

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 
-from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, PLUGIN, RUN_CONTROLLERS, SAMPLINGS,
-                    VEHICLES, configurations)
+from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, OPEN_LOOPS, PLUGIN, RUN_CONTROLLERS,
+                    SAMPLINGS, VEHICLES, configurations)
 
 # A row's scenario may name the example plugin: every command and load allows it.
 ALLOW = ["--allow-plugin", PLUGIN] if PLUGIN else []
@@ -348,7 +348,7 @@ def test_python_controller(config, tmp_path):
     for name in COMPOSITIONS:  # the kernel runs the paper's composition only
         with pytest.raises(rovsmc.ScenarioError, match="law.type"):
             rovsmc.Controller(scenario, name)
-    for name in CONTROLLERS:
+    for name in CONTROLLERS + tuple(OPEN_LOOPS):
         controller = rovsmc.Controller(scenario, name)
         # A sampled controller runs at its rate_hz; a continuous one at the kernel's default
         # 100 Hz (docs/python.md).
