@@ -19,8 +19,8 @@ from pathlib import Path
 
 import pytest
 
-from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, PLUGIN, PLUGIN_CONTROLLERS, PLUGINS,
-                    RUN_CONTROLLERS, SAMPLINGS, VEHICLES, configurations)
+from matrix import (COMPOSITIONS, CONTROLLERS, DURATION, OPEN_LOOPS, PLUGIN, PLUGIN_CONTROLLERS,
+                    PLUGINS, RUN_CONTROLLERS, SAMPLINGS, VEHICLES, configurations)
 
 # A row's scenario may name the example plugins: every command and load allows them.
 ALLOW = [arg for path in PLUGINS for arg in ("--allow-plugin", path)]
@@ -371,7 +371,7 @@ def test_python_controller(config, tmp_path):
     for name in COMPOSITIONS:  # the kernel runs the paper's composition only
         with pytest.raises(rovsmc.ScenarioError, match="law.type"):
             rovsmc.Controller(scenario, name)
-    for name in CONTROLLERS:
+    for name in CONTROLLERS + tuple(OPEN_LOOPS):
         controller = rovsmc.Controller(scenario, name)
         # A sampled controller runs at its rate_hz; a continuous one at the kernel's default
         # 100 Hz (docs/python.md).
