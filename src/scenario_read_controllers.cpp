@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "excitation_fields.hpp"
 #include "rovsmc/presets.hpp"
 #include "rovsmc/scenario.hpp"
 #include "scenario_fields.hpp"

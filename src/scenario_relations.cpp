@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "excitation_fields.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/scenario.hpp"
 #include "rovsmc/sensor.hpp"

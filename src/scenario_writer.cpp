@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "excitation_fields.hpp"
 #include "rovsmc/scenario.hpp"
 #include "scenario_fields.hpp"
 #include "scenario_tree.hpp"
@@ -270,7 +271,8 @@ class KeyTable {
     open_loop.row(kOpenLoopTau, "0", range(kOpenLoopTau));
     open_loop.row(kOpenLoopThrust, "", "N numbers (instead of tau)");
     open_loop.row(kOpenLoopStart, number_text(none.start_time), range(kOpenLoopStart));
-    open_loop.row(kOpenLoopExcitation, "", "a list of maps of the keys below (entry I: excitation[I].KEY)");
+    open_loop.row(kOpenLoopExcitation, "",
+                  "a list of maps of the keys below (entry I: excitation[I].KEY)");
     KeyTable excitation(out_, join(join(prefix, kOpenLoopExcitation.key), "*"), false);
     const ExcitationParameters one;
     fields(excitation, one);
