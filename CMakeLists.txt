@@ -63,6 +63,7 @@ add_library(rovsmc
   src/composition_controller.cpp
   src/control_law.cpp
   src/csv_log.cpp
+  src/current.cpp
   src/json_text.cpp
   src/kalman_estimator.cpp
   src/kernel_from_scenario.cpp

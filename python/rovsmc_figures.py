@@ -652,7 +652,37 @@ class Plotter:
             t.append(("body_force", (f"tau_{run}", run, f"Body force τ of {n}")))
             t.append(("all_thrusters", (thruster_figure(run), run, names,
                                         f"Thruster forces of {n}")))
+            if "current_x" in self.runs[run].col:  # a run in an ocean current (docs/model.md)
+                t.append(("current", (f"current_{run}", run, f"Ocean current of {n}")))
         return t
+
+    def current(self, figure, name, title):
+        """The run's ocean current V_c (earth-fixed, NED; the CSV's current_x..z): its three
+        components, and its horizontal speed and the direction it flows to."""
+        np = self.np
+        run = self.runs[name]
+        T = self.m.duration
+        cx, cy, cz = run["current_x"], run["current_y"], run["current_z"]
+        fig = self.figure(figure, title, 12, 6.4)
+        axes = fig.subplots(2, 1)
+        for label, y, color in (("north $V_{c,x}$", cx, "C0"), ("east $V_{c,y}$", cy, "C1"),
+                                ("down $V_{c,z}$", cz, "C2")):
+            tt, yy = self.decimate(run.t, y)
+            axes[0].plot(tt, yy, color=color, linewidth=0.9, label=label)
+        axes[0].set_ylabel("$V_c$ [m/s]")
+        axes[0].set_title("earth-fixed current (NED)")
+        axes[0].legend(loc="best", fontsize=8)
+        self.finish_time_axis(axes[0], 0, T, xlabel=False)
+        tt, speed = self.decimate(run.t, np.hypot(cx, cy))
+        axes[1].plot(tt, speed, color="C0", linewidth=0.9)
+        axes[1].set_ylabel("horizontal speed [m/s]", color="C0")
+        axes[1].set_title("horizontal speed and the direction it flows to (from north to east)")
+        twin = axes[1].twinx()
+        tt, direction = self.decimate(run.t, np.degrees(np.arctan2(cy, cx)))
+        twin.plot(tt, direction, color="C3", linewidth=0.9)
+        twin.set_ylabel("direction [deg]", color="C3")
+        self.finish_time_axis(axes[1], 0, T, xlabel=True)
+        return self.save(fig, figure)
 
     def compare_tasks(self):
         """A `rovsmc compare` output, its runs overlaid in metrics.json's order (COMPARE_FIGURES):

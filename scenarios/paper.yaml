@@ -114,6 +114,18 @@ sensor:
   latency: 0                        # from sampling to delivery [s], a multiple of step
   seed: 1                           # of the noise: an integer in [0, 2^64 - 1]
 
+# The ocean current (not in the paper: none), earth-fixed (NED); the plant moves in it through
+# nu_r = nu - nu_c, the controller's nominal model knows nothing of it. docs/model.md.
+current:
+  speed: 0                          # horizontal speed of the constant part [m/s]
+  direction: 0                      # where it flows to, from north towards east [rad]
+  vertical: 0                       # down component of the constant part [m/s]
+  gauss_markov:                     # per earth axis: dx/dt = -x/T + noise, std 0: none
+    x: {time_constant: 60, std: 0, seed: 1, limit: 1}   # [s], [m/s], integer, [m/s]
+    y: {time_constant: 60, std: 0, seed: 2, limit: 1}
+    z: {time_constant: 60, std: 0, seed: 3, limit: 1}
+    sample_period: 0.1              # knot spacing of the exact discretization [s]
+
 # Table II. Each controller takes its missing keys from `preset: antsmc | ntsmc | smc | pid`, which
 # defaults to the controller's name. A gain (observer.gamma2, law.gain) is a number or list
 # (fixed), or {adaptive: true, rate: p, leakage: eps, initial: k(0)}: k_dot = p (-eps k + |s|).

@@ -27,7 +27,9 @@ ClosedLoop::ClosedLoop(const ClosedLoopParameters& p)
       thrusters_(p.thrusters),
       controller_(nominal_, thrusters_, p.controller),
       reference_(p.reference),
-      disturbance_(p.disturbance) {
+      disturbance_(p.disturbance),
+      current_(p.current),
+      has_current_(current_.enabled()) {
   Configuration& c = configuration_;
   c.sampled = p.sampling.sampled();
   c.form = control_law().form();
@@ -58,6 +60,7 @@ void ClosedLoop::time_signals(double t, TimeSignals& signals) const {
   signals.time = t;
   signals.reference = reference_.sample(t);
   signals.disturbance = disturbance_.value(t);
+  if (has_current_) signals.current = current_.at(t);
 }
 
 void ClosedLoop::derivative(double t, const ClosedLoopState& x, ClosedLoopState& dx,
@@ -81,6 +84,26 @@ void ClosedLoop::derivative(const TimeSignals& signals, const ClosedLoopState& x
 void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                   const ThrustVector& command, ClosedLoopState& dx) const {
   plant_derivative_inline(signals, x, command, dx);
+}
+
+void ClosedLoop::plant_derivative_in_current(const TimeSignals& signals, const ClosedLoopState& x,
+                                             double c, double s, const ThrustVector& command,
+                                             ClosedLoopState& dx) const {
+  // Body frame; the earth-fixed disturbance and current rotated in by the true heading.
+  const Vec4 nu = x.nu();
+  const Vec4 thrust_force = thrusters_.body_force(x.thrust());
+  const Vec4 disturbance = rotate_transposed(c, s, signals.disturbance);
+  const Vec3& v_c = signals.current.velocity;
+  const Vec3& v_c_dot = signals.current.rate;
+  // nu_c = J^T(psi) (V_c, 0): the current has no yaw part.
+  const Vec4 nu_c = rotate_transposed(c, s, Vec4(v_c[0], v_c[1], v_c[2], 0.0));
+  // nu_c_dot = d/dt (J^T V_c) = J^T V_c_dot + r (dJ^T/dpsi) V_c
+  //          = J^T V_c_dot + r (v_c, -u_c, 0, 0).
+  const Vec4 nu_c_dot = rotate_transposed(c, s, Vec4(v_c_dot[0], v_c_dot[1], v_c_dot[2], 0.0)) +
+                        nu[3] * Vec4(nu_c[1], -nu_c[0], 0.0, 0.0);
+  dx.eta() = rotate(c, s, nu);
+  dx.nu() = plant_.acceleration_in_current(nu, nu - nu_c, nu_c_dot, thrust_force + disturbance);
+  thrusters_.lag_derivative(x.thrust(), command, dx.thrust());
 }
 
 }  // namespace rovsmc

@@ -24,8 +24,8 @@ namespace rovsmc {
 namespace {
 constexpr std::size_t kBlock = 1 << 20;  // bytes written to the file at a time
 // The most a row can have: t, 6 blocks of 4, the thrusts, 3 blocks of 4, the measured 4, the
-// commands.
-constexpr int kColumns = 1 + 6 * kDof + kMaxThrusters + 3 * kDof + kDof + kMaxThrusters;
+// commands, the current's 3.
+constexpr int kColumns = 1 + 6 * kDof + kMaxThrusters + 3 * kDof + kDof + kMaxThrusters + 3;
 // Room for one number: the longest shortest-round-trip double, "-2.2250738585072014e-308", is
 // 24 characters; 32 leaves to_chars a margin it never uses.
 constexpr std::size_t kNumberRoom = 32;
@@ -54,6 +54,12 @@ void visit_columns(const CsvColumns& columns, const LogRow& row, Out& out) {
     out.block("", kPositionAxes, "_meas", row.measured != nullptr ? *row.measured : Vec4(x.eta()));
   }
   if (columns.commands) out.thrusts(o.command, columns.thrusters, "f", "_cmd");
+  if (columns.current) {
+    const Vec3 v = columns.current->at(row.t).velocity;  // the plant's V_c(t) (current.hpp)
+    out.put("current_x", v[0]);
+    out.put("current_y", v[1]);
+    out.put("current_z", v[2]);
+  }
 }
 
 struct NameList {
@@ -129,7 +135,9 @@ char* write_row(char* p, const RowValues& row, int columns) {
 }  // namespace
 
 CsvColumns CsvColumns::of(const ClosedLoopParameters& loop) {
-  return {static_cast<int>(resolved_layout(loop.thrusters).size()), !loop.sensor.ideal()};
+  CsvColumns c{static_cast<int>(resolved_layout(loop.thrusters).size()), !loop.sensor.ideal()};
+  if (loop.current.enabled()) c.current = std::make_shared<const OceanCurrent>(loop.current);
+  return c;
 }
 
 CsvColumns CsvColumns::of(const ClosedLoopParameters& loop, const SimulationSettings& settings) {

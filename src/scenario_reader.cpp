@@ -57,6 +57,7 @@ ClosedLoopParameters Scenario::loop_for(const NamedController& c) const {
   ClosedLoopParameters parameters = loop;
   parameters.controller = c.parameters;
   parameters.sampling = c.sampling;
+  parameters.current.horizon = simulation.duration;  // the current's knots cover the run
   return parameters;
 }
 

@@ -85,6 +85,9 @@ void StageTimeSignals::advance_to(std::int64_t k) {
   signals_[0].time = t;
   signals_[1].time = t + 0.5 * h;
   signals_[2].time = t + h;
+  if (loop_.has_current()) [[unlikely]] {
+    for (TimeSignals& signals : signals_) signals.current = loop_.current().at(signals.time);
+  }
 }
 
 namespace {

@@ -33,6 +33,20 @@ VehicleModel::VehicleModel(const VehicleParameters& p)
       coriolis_first_(-m1_, m2_, 0.0, m1_),
       coriolis_second_(0.0, 0.0, 0.0, m2_) {}
 
+Vec4 VehicleModel::acceleration_in_current(const Vec4& nu, const Vec4& nu_r, const Vec4& nu_c_dot,
+                                           const Vec4& tau_body) const {
+  const VehicleParameters& p = parameters_;
+  const double u = nu[0], v = nu[1], r = nu[3];
+  const double u_r = nu_r[0], v_r = nu_r[1];
+  const Vec4 rigid_body(-p.mass * v * r, p.mass * u * r, 0.0, 0.0);  // C_RB(nu) nu
+  const Vec4 added_mass(p.added_mass.sway * v_r * r, -p.added_mass.surge * u_r * r, 0.0,
+                        (p.added_mass.surge - p.added_mass.sway) * u_r * v_r);  // C_A(nu_r) nu_r
+  const Vec4 added_mass_rate = -p.added_mass.vec().cwiseProduct(nu_c_dot);      // M_A nu_c_dot
+  return inertia_inverse_.cwiseProduct(tau_body - rigid_body - added_mass -
+                                       damping(nu_r).cwiseProduct(nu_r) - restoring_ +
+                                       added_mass_rate);
+}
+
 Mat4 VehicleModel::coriolis(const Vec4& nu) const {
   const double u = nu[0];
   const double v = nu[1];

@@ -22,6 +22,7 @@ add_executable(rovsmc_unit_tests
   test_json_text.cpp
   test_output.cpp
   test_scenario.cpp
+  test_current.cpp
   test_sensor.cpp
   test_sensor_loop.cpp
   test_realtime.cpp

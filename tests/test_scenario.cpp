@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rovsmc/csv_log.hpp"
@@ -180,6 +182,24 @@ void expect_identical(const Scenario& a, const Scenario& b) {
   expect_same(m.rate_hz, n.rate_hz, "sensor.rate_hz");
   expect_same(m.latency, n.latency, "sensor.latency");
   EXPECT_EQ(m.seed, n.seed) << "sensor.seed";
+
+  const CurrentParameters& c = a.loop.current;
+  const CurrentParameters& e = b.loop.current;
+  expect_same(c.speed, e.speed, "current.speed");
+  expect_same(c.direction, e.direction, "current.direction");
+  expect_same(c.vertical, e.vertical, "current.vertical");
+  const std::array<std::pair<const GaussMarkovAxis*, const GaussMarkovAxis*>, 3> axes = {
+      {{&c.gauss_markov.x, &e.gauss_markov.x},
+       {&c.gauss_markov.y, &e.gauss_markov.y},
+       {&c.gauss_markov.z, &e.gauss_markov.z}}};
+  for (const auto& [g, h] : axes) {
+    expect_same(g->time_constant, h->time_constant, "current.gauss_markov.time_constant");
+    expect_same(g->std, h->std, "current.gauss_markov.std");
+    expect_same(g->limit, h->limit, "current.gauss_markov.limit");
+    EXPECT_EQ(g->seed, h->seed) << "current.gauss_markov.seed";
+  }
+  expect_same(c.gauss_markov.sample_period, e.gauss_markov.sample_period,
+              "current.gauss_markov.sample_period");
 
   ASSERT_EQ(a.controllers.size(), b.controllers.size());
   for (std::size_t i = 0; i < a.controllers.size(); ++i) {

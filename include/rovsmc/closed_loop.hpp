@@ -5,6 +5,8 @@
 // here (plant_derivative) and the controller is the kernel of sampled_controller.hpp.
 //
 //   plant:      eta_dot = J nu,  M nu_dot = B f + J^T d(t) - C(nu) nu - D(nu) nu - g
+//               (with an ocean current, current.hpp: in nu_r = nu - nu_c, see
+//               VehicleModel::acceleration_in_current and docs/model.md)
 //   thrusters:  f_dot = (f_cmd - f) / T_thr,   f_cmd = clamp(B+ tau)   (N thrusters, thrusters.hpp)
 //   observer:   see observer.hpp, driven by the measured eta and tau_obs = B f_cmd
 //   law:        see control_law.hpp, tau from eta_hat, nu_hat and eta_d
@@ -18,6 +20,7 @@
 
 #include "rovsmc/compiled_configuration.hpp"
 #include "rovsmc/control_law.hpp"
+#include "rovsmc/current.hpp"
 #include "rovsmc/integrator.hpp"
 #include "rovsmc/observer.hpp"
 #include "rovsmc/output_feedback.hpp"
@@ -127,6 +130,8 @@ struct ClosedLoopParameters {
   /// The measured position (sensor.hpp) that simulate() gives the controller; ideal by default.
   SensorParameters sensor;
   ControllerSampling sampling;  ///< continuous by default (the paper)
+  /// The ocean current the plant moves in (current.hpp); none by default (the paper).
+  CurrentParameters current;
 };
 
 /// The parameters of the nominal model the observer and the controller use: nominal_vehicle
@@ -162,6 +167,8 @@ struct TimeSignals {
   double time = 0.0;                ///< t [s] (the open-loop controller's start)
   SignalSample reference;           ///< eta_d, eta_d_dot, eta_d_ddot [m, rad, /s, /s^2]
   Vec4 disturbance = Vec4::Zero();  ///< d(t), earth-fixed [N, N m]
+  /// V_c(t) and dV_c/dt, earth-fixed [m/s, m/s^2]; zero (and not read) without a current.
+  CurrentSample current;
 };
 
 /// The closed loop's right-hand side. Immutable after construction; thread-safe to share.
@@ -179,6 +186,9 @@ class ClosedLoop {
   const OutputFeedbackLaw& controller() const { return controller_; }
   const SineSignal& reference() const { return reference_; }
   const SineSignal& disturbance() const { return disturbance_; }
+  /// The ocean current (current.hpp); has_current() false: none, the paper's plant exactly.
+  const OceanCurrent& current() const { return current_; }
+  bool has_current() const { return has_current_; }
 
   /// State at t = 0: thrust and filter zero, gains at their laws' initial values.
   ClosedLoopState initial_state(const InitialConditions& initial = {}) const;
@@ -187,10 +197,11 @@ class ClosedLoop {
   void derivative(double t, const ClosedLoopState& x, ClosedLoopState& dx,
                   ClosedLoopOutputs& outputs) const;
 
-  /// The reference and the disturbance at t.
+  /// The reference, the disturbance and the current at t.
   void time_signals(double t, TimeSignals& signals) const;
   /// The same from the phases of the two signals at one instant (SineSignal::phase):
-  /// time_signals(reference().phase(t), disturbance().phase(t), s) is time_signals(t, s).
+  /// time_signals(reference().phase(t), disturbance().phase(t), s) is time_signals(t, s) but for
+  /// the current, which the caller sets from current().at(t) when has_current().
   void time_signals(const SinePhase& reference, const SinePhase& disturbance,
                     TimeSignals& signals) const {
     signals.reference = reference_.sample(reference);
@@ -249,7 +260,13 @@ class ClosedLoop {
   OutputFeedbackLaw controller_;
   SineSignal reference_;
   SineSignal disturbance_;
+  OceanCurrent current_;
+  bool has_current_ = false;  // decided once: the plant's body with or without the current
   Configuration configuration_;
+  // plant_derivative's body with the current (out of line: not on the paper's path).
+  void plant_derivative_in_current(const TimeSignals& signals, const ClosedLoopState& x, double c,
+                                   double s, const ThrustVector& command,
+                                   ClosedLoopState& dx) const;
   template <class Config = RunTime>
   [[gnu::always_inline]] void derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                          double cos_psi, double sin_psi,
@@ -268,6 +285,10 @@ template <class Config>
 inline void ClosedLoop::plant_derivative(const TimeSignals& signals, const ClosedLoopState& x,
                                          double c, double s, const ThrustVector& command,
                                          ClosedLoopState& dx) const {
+  if (has_current_) [[unlikely]] {
+    plant_derivative_in_current(signals, x, c, s, command, dx);
+    return;
+  }
   // Body frame, with the earth-fixed disturbance rotated in by the true heading.
   const Vec4 nu = x.nu();
   const Vec4 thrust_force = thrusters_.body_force<Config::kThrusters>(x.thrust());

@@ -20,13 +20,16 @@ namespace rovsmc {
 /// gamma2_x..gamma2_psi, and x_meas..psi_meas when the run has a sensor (a non-ideal `sensor:`:
 /// the measured position the observer and the controller see, at the row's instant;
 /// docs/sensors.md), and f1_cmd..fN_cmd, the commands after the allocation, with
-/// simulation.log_commands. For the paper's vehicle (5 thrusters, ideal sensor) the header is
-/// the 42 columns other tools depend on. The list is declared once, in csv_log.cpp, and gives both
-/// the names and the values.
+/// simulation.log_commands, and current_x, current_y, current_z, the ocean current V_c(t)
+/// (earth-fixed, NED [m/s]; current.hpp), when the run has one. For the paper's vehicle (5
+/// thrusters, ideal sensor) the header is the 42 columns other tools depend on. The list is
+/// declared once, in csv_log.cpp, and gives both the names and the values.
 struct CsvColumns {
   int thrusters = 5;      ///< N, columns u1..uN
   bool measured = false;  ///< the measured position at the end
-  bool commands = false;  ///< f1_cmd..fN_cmd at the very end
+  bool commands = false;  ///< f1_cmd..fN_cmd after the measured position
+  /// The run's current (the same V_c(t) as its plant's): current_x..z last; null: none.
+  std::shared_ptr<const OceanCurrent> current;
 
   /// The columns of a run of `loop` (its thruster count and sensor).
   static CsvColumns of(const ClosedLoopParameters& loop);

@@ -93,6 +93,18 @@ class VehicleModel {
     return inertia_inverse_.cwiseProduct(tau_body - bias);
   }
 
+  /// With an ocean current (current.hpp; Fossen 2021, Section 10.3, eqs. (10.131)-(10.134)):
+  ///   M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r + g = tau_body
+  /// with nu_r = nu - nu_c and M_A nu_r_dot = M_A nu_dot - M_A nu_c_dot, so
+  ///   nu_dot = M^-1 (tau_body - C_RB(nu) nu - C_A(nu_r) nu_r - D(nu_r) nu_r - g + M_A nu_c_dot).
+  /// C(nu) of eq. (4) splits into its rigid-body part (m) and its added-mass part (-X_udot,
+  /// -Y_vdot): C_RB(nu) nu = m (-v r, u r, 0, 0) (its yaw entry m v u - m u v is zero, written
+  /// as zero), C_A(nu_r) nu_r = (Y_vdot v_r r, -X_udot u_r r, 0, (X_udot - Y_vdot) u_r v_r)
+  /// (the yaw current is zero, so r_r = r; the last entry is the Munk moment). Their sum at
+  /// nu_r = nu is C(nu) nu. M_A = -diag(X_udot, Y_vdot, Z_wdot, N_rdot).
+  Vec4 acceleration_in_current(const Vec4& nu, const Vec4& nu_r, const Vec4& nu_c_dot,
+                               const Vec4& tau_body) const;
+
   // The state-dependent terms above are inline, always: they are evaluated several times in
   // every right-hand side, a call between functions of the library is not inlined without LTO,
   // and a translation unit of many compiled bodies (simulation_loop.hpp) exhausts GCC's

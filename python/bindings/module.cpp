@@ -628,7 +628,9 @@ Eigen::MatrixXd scenario_allocation_matrix(const PyScenario& s) {
 class PyPlant {
  public:
   explicit PyPlant(const PyScenario& s)
-      : plant_(s.scenario.loop, s.scenario.initial, s.scenario.simulation.step),
+      // loop_for: the loop with the run's horizon (the current's knots cover the duration).
+      : plant_(s.scenario.loop_for(NamedController{}), s.scenario.initial,
+               s.scenario.simulation.step),
         name_(s.source_name()),
         thrusters_(plant_.thrusters().count()) {}
 

@@ -5,6 +5,12 @@ every row.
 A configuration is one choice per dimension below. A new feature adds its dimension (or its
 values) here, and every path runs over it; a path that cannot take a configuration must refuse
 it with a clear message (test_matrix.py says which paths refuse which, and checks the message).
+
+The ocean current (none | current) is the one dimension not crossed with all the others: doubling
+the 40 rows would double the matrix's time (CI runs it under ASan). It is on in half the rows,
+those whose other four choices' indices sum to an odd number; every value of every other
+dimension then meets both values of the current (fixing one dimension's value leaves the other
+three's 2 x 2 x 2 or more combinations, half of each parity), so every pair appears.
 """
 
 import itertools
@@ -31,6 +37,14 @@ SENSORS = {
     "noisy": {"noise_std": [0.005, 0.005, 0.005, 0.0087], "rate_hz": 50, "latency": 0.02,
               "seed": 7},
 }
+# The ocean current (docs/model.md): 0.3 m/s towards the north-east, a little down, with a
+# Gauss-Markov part on x and y (T 5 s, 0.05 m/s) drawn on knots 0.05 s apart: the plant's
+# current path (nu_r = nu - nu_c) and the CSV's current_x..z in every path.
+CURRENTS = {
+    "none": None,
+    "current": "{speed: 0.3, direction: 0.8, vertical: 0.02, gauss_markov: {x: {time_constant: 5, "
+               "std: 0.05}, y: {time_constant: 5, std: 0.05, seed: 4}, sample_period: 0.05}}",
+}
 CONTROLLERS = ("antsmc", "ntsmc", "smc")  # the paper's (what `rovsmc paper` runs)
 # The other compositions (docs/baselines.md): ArduSub's PID and the paper's laws on the other
 # estimators, each a controller of every row's scenario. A sampled row runs the PID at 100 Hz
@@ -55,10 +69,12 @@ class Configuration:
     allocation: str
     sampling: str
     sensor: str
+    current: str = "none"
 
     @property
     def id(self):
-        return f"{self.vehicle}-{self.allocation}-{self.sampling}-{self.sensor}"
+        base = f"{self.vehicle}-{self.allocation}-{self.sampling}-{self.sensor}"
+        return base if self.current == "none" else f"{base}-{self.current}"
 
     @property
     def thrusters(self):
@@ -82,6 +98,8 @@ class Configuration:
         if sensor:
             items = ", ".join(f"{k}: {v}" for k, v in sensor.items())
             lines.append(f"sensor: {{{items}}}")
+        if CURRENTS[self.current]:
+            lines.append(f"current: {CURRENTS[self.current]}")
         rate = SAMPLINGS[self.sampling]
         lines.append("controllers:")
         for name in CONTROLLERS:
@@ -96,6 +114,11 @@ class Configuration:
 
 
 def configurations():
-    """Every row of the table, in a fixed order."""
-    return [Configuration(*row) for row in
-            itertools.product(VEHICLES, ALLOCATIONS, SAMPLINGS, SENSORS)]
+    """Every row of the table, in a fixed order; the current on where the other choices'
+    indices sum to an odd number (the module's docstring)."""
+    dimensions = (tuple(VEHICLES), ALLOCATIONS, tuple(SAMPLINGS), tuple(SENSORS))
+    rows = []
+    for row in itertools.product(*(range(len(d)) for d in dimensions)):
+        current = tuple(CURRENTS)[sum(row) % 2]
+        rows.append(Configuration(*(d[i] for d, i in zip(dimensions, row)), current))
+    return rows

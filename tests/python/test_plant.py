@@ -17,6 +17,7 @@ from conftest import SOURCE_DIR, run_cli, same_bits
 
 HEAVY = SOURCE_DIR / "scenarios" / "bluerov2_heavy.yaml"
 VECTORED6 = SOURCE_DIR / "examples" / "vehicles" / "bluerov2_vectored6_scenario.yaml"
+CURRENT = SOURCE_DIR / "scenarios" / "bluerov2_heavy_current.yaml"  # an ocean current
 VEHICLE_SCENARIOS = [None, HEAVY, VECTORED6]  # None: the built-in paper scenario
 
 
@@ -41,7 +42,8 @@ def hil_loop(scenario, controller_name, rate_hz, seconds):
 # --- the Plant is simulate()'s plant -----------------------------------------------------------
 
 @pytest.mark.parametrize("path,rate,seconds", [(None, 100.0, 50.0), (None, 50.0, 10.0),
-                                               (HEAVY, 100.0, 5.0), (VECTORED6, 50.0, 5.0)])
+                                               (HEAVY, 100.0, 5.0), (VECTORED6, 50.0, 5.0),
+                                               (CURRENT, 100.0, 5.0)])
 def test_hil_loop_is_the_sampled_simulation_bit_for_bit(path, rate, seconds):
     scenario = load(path)
     rows = hil_loop(scenario, "antsmc", rate, seconds)
@@ -98,6 +100,34 @@ def test_constant_thrust_gives_the_steady_speed_of_the_damping_balance(path, sur
     assert np.max(np.abs(plant.nu[1:])) < 1e-9
     assert same_bits(plant.command, command)
     assert np.allclose(plant.thrust, command, rtol=0, atol=1e-12)
+
+
+def test_unpowered_plant_drifts_with_the_current_of_the_overrides():
+    # Neutrally buoyant (W_B = W = 50 N), no disturbance, no thrust: in a current the vehicle
+    # ends up moving with the water, its earth-fixed velocity J(psi) nu = V_c (docs/model.md);
+    # without one it stays at rest. The current's keys are the scenario's (with_overrides).
+    still = load(None, ["disturbance.amplitude=[0, 0, 0, 0]", "vehicle.buoyancy=50"])
+    drifting = still.with_overrides(["current.speed=0.2", "current.direction=1.0",
+                                     "current.vertical=-0.05"])
+    zero = np.zeros(len(still.thrusters))
+    plant = rovsmc.Plant(drifting)
+    plant.step(30.0, zero)
+    psi = plant.eta[3]
+    c, s = math.cos(psi), math.sin(psi)
+    u, v, w, r = plant.nu
+    earth = (c * u - s * v, s * u + c * v, w)
+    expected = (0.2 * math.cos(1.0), 0.2 * math.sin(1.0), -0.05)
+    assert np.allclose(earth, expected, rtol=0, atol=1e-6), (earth, expected)
+    assert abs(r) < 1e-6
+    at_rest = rovsmc.Plant(still)
+    at_rest.step(30.0, zero)
+    assert np.max(np.abs(at_rest.nu)) == 0.0
+    # The run logs the current (earth-fixed) only when there is one.
+    short = ["simulation.duration=1"]
+    run = rovsmc.simulate(drifting.with_overrides(short), "antsmc")
+    assert run.data["current_x"][-1] == pytest.approx(expected[0], abs=1e-15)
+    assert run.data["current_z"][0] == -0.05
+    assert "current_x" not in rovsmc.simulate(still.with_overrides(short), "antsmc").columns
 
 
 def test_thrust_follows_the_command_with_the_first_order_lag():
