@@ -14,6 +14,7 @@
 #include "rovsmc/plant.hpp"
 #include "rovsmc/scenario.hpp"
 #include "rovsmc/simulation.hpp"
+#include "rovsmc/study.hpp"
 #include "same_bits.hpp"
 
 namespace rovsmc {
@@ -366,6 +367,30 @@ TEST(PlantInCurrent, WrittenScenarioReadsBackTheCurrent) {
   EXPECT_EQ(b.gauss_markov.x.limit, 0.2);
   EXPECT_EQ(b.gauss_markov.y.seed, 2u);
   EXPECT_EQ(b.gauss_markov.sample_period, 0.2);
+}
+
+// The shipped study draws the current through the scenario's keys: each sample's plant has a
+// current of the drawn speed in [0, 0.5] m/s and direction in [-pi, pi], the Gauss-Markov part
+// off (the study's `set`), and the run's horizon.
+TEST(PlantInCurrent, ShippedStudyDrawsTheCurrentsSpeedAndDirection) {
+  const Study study = load_study(ROVSMC_SOURCE_DIR "/studies/current_heavy.yaml");
+  ASSERT_EQ(study.vary.size(), 2u);
+  EXPECT_NE(study.base_file.find("scenarios/bluerov2_heavy_current.yaml"), std::string::npos);
+  std::vector<double> speeds, directions;
+  for (const std::int64_t i : {0, 1, 2, 50, 99}) {
+    const Scenario s = sample_scenario(study, draw_sample(study, i));
+    const CurrentParameters& c = s.loop_for(*s.find("antsmc")).current;
+    EXPECT_GE(c.speed, 0.0);
+    EXPECT_LE(c.speed, 0.5);
+    EXPECT_GE(c.direction, -std::numbers::pi);
+    EXPECT_LE(c.direction, std::numbers::pi);
+    EXPECT_FALSE(c.gauss_markov.enabled());
+    EXPECT_EQ(c.horizon, s.simulation.duration);
+    speeds.push_back(c.speed);
+    directions.push_back(c.direction);
+  }
+  EXPECT_NE(speeds[0], speeds[1]);
+  EXPECT_NE(directions[0], directions[1]);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 """The combination matrix: every user-facing path on every configuration of tests/matrix/matrix.py
-(vehicle x allocation x sampling x sensor), each output checked for shape and consistency.
+(vehicle x allocation x sampling x sensor, the ocean current on in half the rows), each output
+checked for shape and consistency.
 
 Paths: `rovsmc run`, `rovsmc paper --no-plots`, `rovsmc study` (2 samples, threads 1 and 2, the
 same bytes), `rovsmc tune` (2 evaluations), `rovsmc vehicle --json`, the C++ kernel and the C API
