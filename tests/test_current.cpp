@@ -171,6 +171,17 @@ CurrentParameters constant_current(double speed, double direction, double vertic
   return c;
 }
 
+// J(psi) nu after 60 s with zero thrust from rest at `eta` (RK4 step 1 ms).
+Vec4 unpowered_earth_velocity(const ClosedLoopParameters& loop, const Vec4& eta) {
+  InitialConditions initial;
+  initial.eta = eta;
+  initial.nu = Vec4::Zero();
+  Plant plant(loop, initial, 0.001);
+  plant.steps(ThrustVector::Zero(), 60000);
+  const ClosedLoopState& x = plant.state();
+  return rotation(x.eta()[3]) * x.nu();
+}
+
 // With no control (zero thrust) in a constant current, the water drags the vehicle along until
 // it moves with it: the steady earth-fixed velocity J(psi) nu is V_c. Neutrally buoyant (W_B =
 // W) so that the heave axis has no restoring force and the vertical current is met too. The
@@ -180,13 +191,7 @@ TEST(PlantInCurrent, UnpoweredVehicleDriftsWithTheCurrent) {
   loop.plant.buoyancy = loop.plant.weight;
   loop.disturbance = SineParameters{};
   loop.current = constant_current(0.3, 0.7, 0.05);
-  InitialConditions initial;
-  initial.eta = Vec4(1.0, -2.0, 3.0, 0.4);
-  initial.nu = Vec4::Zero();
-  Plant plant(loop, initial, 0.001);
-  plant.steps(ThrustVector::Zero(), 60000);
-  const ClosedLoopState& x = plant.state();
-  const Vec4 earth = rotation(x.eta()[3]) * x.nu();
+  const Vec4 earth = unpowered_earth_velocity(loop, Vec4(1.0, -2.0, 3.0, 0.4));
   const Vec3 v_c = OceanCurrent(loop.current).constant();
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(earth[i], v_c[i], 1e-6) << i;
   EXPECT_NEAR(earth[3], 0.0, 1e-6);  // no yaw rate
@@ -199,13 +204,7 @@ TEST(PlantInCurrent, BuoyantVehicleRisesThroughTheCurrentAtItsTerminalVelocity) 
   ClosedLoopParameters loop;
   loop.disturbance = SineParameters{};
   loop.current = constant_current(0.2, -2.0, 0.05);
-  InitialConditions initial;
-  initial.eta = Vec4::Zero();
-  initial.nu = Vec4::Zero();
-  Plant plant(loop, initial, 0.001);
-  plant.steps(ThrustVector::Zero(), 60000);
-  const ClosedLoopState& x = plant.state();
-  const Vec4 earth = rotation(x.eta()[3]) * x.nu();
+  const Vec4 earth = unpowered_earth_velocity(loop, Vec4::Zero());
   const Vec3 v_c = OceanCurrent(loop.current).constant();
   EXPECT_NEAR(earth[0], v_c[0], 1e-6);
   EXPECT_NEAR(earth[1], v_c[1], 1e-6);

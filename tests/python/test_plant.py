@@ -123,7 +123,7 @@ def test_unpowered_plant_drifts_with_the_current_of_the_overrides():
     at_rest.step(30.0, zero)
     assert np.max(np.abs(at_rest.nu)) == 0.0
     # The run logs the current (earth-fixed) only when there is one.
-    short = ["simulation.duration=1"]
+    short = ["simulation.duration=1", "simulation.settling_time=0.5"]
     run = rovsmc.simulate(drifting.with_overrides(short), "antsmc")
     assert run.data["current_x"][-1] == pytest.approx(expected[0], abs=1e-15)
     assert run.data["current_z"][0] == -0.05
