@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "current_knots.hpp"
 #include "number_text.hpp"
 #include "rovsmc/random.hpp"
 
@@ -16,9 +17,6 @@ namespace {
 // The counter key of axis i's noise: apart from the sensor's (its DOF, 0..3), so that a sensor
 // and a current given the same seed draw independent numbers.
 constexpr std::uint64_t kCurrentKey = 16;
-
-// Most knots per axis: 10^7 (240 MB for the three axes), a run of 10^6 s at 0.1 s.
-constexpr double kMaxKnots = 1e7;
 
 void require(bool ok, const std::string& field, double value, const char* allowed) {
   if (!ok) {
@@ -52,12 +50,12 @@ OceanCurrent::OceanCurrent(const CurrentParameters& p) : parameters_(p), enabled
           g.sample_period, "sample_period > 0 [s]");
   // One knot past the horizon: every instant of the run (its last RK4 stage at t = horizon
   // included) lies inside a segment, so a longer horizon gives the same numbers up to it.
-  const double intervals = std::ceil(p.horizon / g.sample_period) + 1.0;
-  require(intervals < kMaxKnots, "gauss_markov.sample_period", g.sample_period,
-          "horizon / sample_period < 1e7 knots (a longer sample_period)");
+  const double knots = detail::current_knots(p.horizon, g.sample_period);
+  require(knots <= detail::kMaxCurrentKnots, "gauss_markov.sample_period", g.sample_period,
+          "horizon / sample_period + 2 <= 1e7 knots (a longer sample_period)");
 
   knot_rate_ = 1.0 / g.sample_period;
-  knots_.assign(static_cast<std::size_t>(intervals) + 1, Vec3::Zero());
+  knots_.assign(static_cast<std::size_t>(knots), Vec3::Zero());
   for (int i = 0; i < 3; ++i) {
     const GaussMarkovAxis& a = *axes[static_cast<std::size_t>(i)];
     if (a.std == 0.0) continue;

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "current_knots.hpp"
 #include "rovsmc/csv_log.hpp"
 #include "rovsmc/scenario.hpp"
 #include "rovsmc/sensor.hpp"
@@ -29,6 +30,16 @@ void Reader::check_relations(const Scenario& s) const {
   check_compositions(s);
   check_open_loop(s);
   check_allocation(s);
+  // The current's Gauss-Markov knots over the run (current.hpp): a bounded table.
+  const GaussMarkovParameters& g = s.loop.current.gauss_markov;
+  if (g.enabled() && current_knots(s.simulation.duration, g.sample_period) > kMaxCurrentKnots) {
+    fail_relation({"current.gauss_markov.sample_period", "simulation.duration"},
+                  "current.gauss_markov.sample_period",
+                  number_text(g.sample_period) + " makes " +
+                      rounded(current_knots(s.simulation.duration, g.sample_period)) +
+                      " knots over simulation.duration = " + number_text(s.simulation.duration),
+                  "duration / sample_period + 2 <= 1e7 knots: a longer sample_period");
+  }
 }
 
 void Reader::check_simulation(const SimulationSettings& s) const {

@@ -344,6 +344,14 @@ TEST(PlantInCurrent, BadKeysNameFileLineKeyAndRange) {
   EXPECT_EQ(parse_error("current:\n  gauss_markov: {sample_period: 0}\n"),
             "x.yaml:2:33: current.gauss_markov.sample_period: 0 is out of range; allowed: "
             "sample_period > 0");
+  // The knot table over the run is bounded: refused when read, not when the run starts.
+  const std::string knots =
+      parse_error("current: {gauss_markov: {x: {std: 0.1}, sample_period: 1e-7}}\n");
+  EXPECT_NE(knots.find(
+                "x.yaml:1:56: current.gauss_markov.sample_period: 0.0000001 makes 500000002 knots"),
+            std::string::npos)
+      << knots;
+  EXPECT_NE(knots.find("knots over simulation.duration = 50"), std::string::npos) << knots;
   const std::string unknown = parse_error("current: {sped: 1}\n");
   EXPECT_NE(unknown.find("x.yaml:1:11"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("current.sped"), std::string::npos) << unknown;
