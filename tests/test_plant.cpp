@@ -40,7 +40,9 @@ void expect_plant_is_the_simulation(const Scenario& s, const std::string& name) 
   const SimulationResult result = simulate(ClosedLoop(loop), s.initial, settings, &sink);
   ASSERT_TRUE(result.ok);
 
-  Plant plant(s.loop, s.initial, s.simulation.step);  // the scenario's loop, no controller
+  // The scenario's loop (the controller's parameters are not used); loop_for: with the run's
+  // horizon, over which an ocean current's knots are drawn.
+  Plant plant(loop, s.initial, s.simulation.step);
   SampledController kernel(sampled_controller_parameters(loop, s.simulation.step));
   kernel.reset(s.initial.eta_hat, s.initial.nu_hat);
   const std::int64_t every = controller->sampling.period_steps(s.simulation.step);
@@ -80,6 +82,11 @@ TEST(Plant, DrivenByTheKernelIsTheSampledSimulationBitForBit) {
       std::string(ROVSMC_SOURCE_DIR) + "/examples/vehicles/bluerov2_vectored6_scenario.yaml",
       {"simulation.settling_time=0", "simulation.duration=2", "controllers.antsmc.rate_hz=50"});
   expect_plant_is_the_simulation(vectored, "antsmc");
+  // In an ocean current with a Gauss-Markov part (docs/model.md, section 11).
+  const Scenario current = load_scenario(
+      std::string(ROVSMC_SOURCE_DIR) + "/scenarios/bluerov2_heavy_current.yaml",
+      {"simulation.settling_time=0", "simulation.duration=2", "controllers.antsmc.rate_hz=100"});
+  expect_plant_is_the_simulation(current, "antsmc");
 }
 
 TEST(Plant, ThrustFollowsTheCommandWithTheFirstOrderLag) {
