@@ -44,7 +44,8 @@ struct CsvColumns {
   int count() const;
 };
 
-/// The most columns a row can have (kMaxThrusters thrusters and a sensor).
+/// The most columns a row can have (kMaxThrusters thrusters, a sensor, the commands and a
+/// current).
 int max_csv_columns();
 
 /// Appends one CSV row (with newline) for `row` to `out`: the numbers of `columns`, with the

@@ -26,7 +26,9 @@ namespace rovsmc {
 class Plant {
  public:
   /// At the state `initial` (eta, nu; thrust zero) at t = 0. `step` [s] > 0 is the RK4 step,
-  /// simulation.step for the scenario's plant.
+  /// simulation.step for the scenario's plant. For a scenario's plant pass
+  /// scenario.loop_for(...): its current's Gauss-Markov knots cover simulation.duration
+  /// (CurrentParameters::horizon; scenario.loop has none, the current held after t = 0).
   Plant(const ClosedLoopParameters& loop, const InitialConditions& initial, double step);
   Plant(const Plant&) = delete;
   Plant& operator=(const Plant&) = delete;

@@ -129,7 +129,8 @@ class StageTimeSignals {
 
   StageTimeSignals(const ClosedLoop& loop, double step);
 
-  /// The signals at t_k, t_k + h/2 and t_k + h.
+  /// The signals at t_k, t_k + h/2 and t_k + h: the reference and the disturbance only
+  /// (`time` and the ocean current are advance_to's).
   void at_step(std::int64_t k, TimeSignals& start, TimeSignals& middle, TimeSignals& end);
 
   /// at_step's three signals of step k, held here, with `time` set to RK4's stage times t_k,
