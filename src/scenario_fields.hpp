@@ -419,29 +419,9 @@ void fields(A& a, S& s) {
   a.integer({"seed", "", kSeed, "of the noise"}, s.seed);
 }
 
-// The ocean current (current.hpp, docs/model.md); OceanCurrent checks these ranges too.
-template <class A, either<GaussMarkovAxis> G>
-void fields(A& a, G& g) {
-  a.number({"time_constant", "s", kPositive, "T of dx/dt = -x/T + noise"}, g.time_constant);
-  a.number({"std", "m/s", kNonNegative, "stationary standard deviation of x; 0: none"}, g.std);
-  a.integer({"seed", "", kSeed, "of the axis's noise"}, g.seed);
-  a.number({"limit", "m/s", kPositive, "|x| is clamped to this"}, g.limit);
-}
-
+// The ocean current's list (current_fields.hpp, included at the end).
 template <class A, either<CurrentParameters> C>
-void fields(A& a, C& c) {
-  a.number({"speed", "m/s", kNonNegative, "horizontal speed of the constant part"}, c.speed);
-  a.number({"direction", "rad", kAnyFinite, "where it flows to, from north towards east (NED)"},
-           c.direction);
-  a.number({"vertical", "m/s", kAnyFinite, "down component of the constant part"}, c.vertical);
-  a.section("gauss_markov", [&](auto& g) {
-    g.section("x", [&](auto& axis) { fields(axis, c.gauss_markov.x); });
-    g.section("y", [&](auto& axis) { fields(axis, c.gauss_markov.y); });
-    g.section("z", [&](auto& axis) { fields(axis, c.gauss_markov.z); });
-    g.number({"sample_period", "s", kPositive, "knot spacing Delta of the exact discretization"},
-             c.gauss_markov.sample_period);
-  });
-}
+void fields(A& a, C& c);
 
 template <class A, either<ObserverParameters> O>
 void fields(A& a, O& o) {
@@ -596,7 +576,8 @@ void fields(A& a, K& k) {
 
 }  // namespace rovsmc::detail
 
-// The lists of the other compositions' parts (composition.hpp), which read this file's rules:
-// at the end, so that either header may be included first.
+// The lists of the other compositions' parts (composition.hpp) and of the ocean current, which
+// read this file's rules: at the end, so that either header may be included first.
 #include "ardusub_pid_fields.hpp"  // IWYU pragma: export
+#include "current_fields.hpp"      // IWYU pragma: export
 #include "estimator_fields.hpp"    // IWYU pragma: export
